@@ -1,0 +1,45 @@
+# softgrain: 2D DEM-EFG simulator for soft-rigid granular mixtures.
+cmake_minimum_required(VERSION 3.22)
+project(softgrain VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(SOFTGRAIN_BUILD_TESTS "Build the test suite" ON)
+option(SOFTGRAIN_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
+
+# All dependencies are Debian packages (see Makefile: deps).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+# SuiteSparse 5.x on Debian ships no CMake package: find CHOLMOD by hand.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+add_library(SuiteSparse::CHOLMOD INTERFACE IMPORTED)
+target_include_directories(SuiteSparse::CHOLMOD INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(SuiteSparse::CHOLMOD INTERFACE ${CHOLMOD_LIBRARY})
+
+add_library(softgrain_warnings INTERFACE)
+target_compile_options(softgrain_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# CGAL warns loudly with -Wpedantic in its own headers; they are system headers.
+
+add_subdirectory(geometry)
+add_subdirectory(contact)
+add_subdirectory(meshfree)
+add_subdirectory(core)
+add_subdirectory(apps)
+
+if(SOFTGRAIN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,46 @@
+#include "apps/commands.hpp"
+#include "core/deposition.hpp"
+
+#include <cstdio>
+#include <string>
+
+namespace sg::app {
+namespace {
+struct DepositArgs {
+  std::string config, out = "runs/deposit";
+  bool force = false, quiet = false;
+} args;
+CLI::App* cmd = nullptr;
+}  // namespace
+
+void add_deposit(CLI::App& app) {
+  cmd = app.add_subcommand("deposit", "Gravity deposition of angular grains in a box (seed 001, section 3)");
+  cmd->add_option("config", args.config, "TOML config (docs/config.md); omitted: the built-in default, "
+                                         "300 angular grains of d = 4 cm, mu = 0.5");
+  cmd->add_option("-o,--output", args.out, "run directory to create")->capture_default_str();
+  cmd->add_flag("--force", args.force, "overwrite a non-empty run directory");
+  cmd->add_flag("-q,--quiet", args.quiet, "no progress line on stderr");
+}
+
+int run_deposit() {
+  DepositionConfig c = args.config.empty() ? DepositionConfig{} : read_deposition_config(args.config);
+  const DepositionResult r = run_deposition(c, {args.out, args.force, !args.quiet});
+  std::printf("deposit: %d grains, %lld steps, %.3f s simulated in %.1f s wall clock\n", c.count,
+              static_cast<long long>(r.steps), r.time, r.wall_seconds);
+  std::printf("  equilibrium %s (kinetic ratio %.2e, unbalanced ratio %.4f)\n",
+              r.equilibrium ? "reached" : "NOT reached by run.max_time", r.kinetic_ratio, r.unbalanced_ratio);
+  std::printf("  void ratio: hull %.4f, window %.4f; Z = %.2f; max penetration %.2e m (%.3f%% of d)\n",
+              r.void_ratio.hull, r.void_ratio.window, r.coordination.z, r.max_depth,
+              100 * r.max_depth / c.diameter);
+  std::printf("  energy balance residual %.3f%% of the gravitational energy released\n", 100 * r.energy_residual);
+  std::printf("results in %s/ (summary.json, timeseries.csv, final.h5, snapshots/)\n", args.out.c_str());
+  return r.equilibrium ? 0 : 4;
+}
+
+int run_selected(CLI::App& app) {
+  if (app.got_subcommand("deposit")) return run_deposit();
+  if (app.got_subcommand("shapes")) return run_shapes();
+  return 1;
+}
+
+}  // namespace sg::app

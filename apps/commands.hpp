@@ -1,0 +1,11 @@
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace sg::app {
+void add_deposit(CLI::App& app);
+void add_shapes(CLI::App& app);
+// Runs the subcommand that was parsed; returns the exit code.
+int run_selected(CLI::App& app);
+int run_deposit();
+int run_shapes();
+}  // namespace sg::app

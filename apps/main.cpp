@@ -1,0 +1,35 @@
+// softgrain: the command line. Thin mains over the libraries; every user
+// mistake ends as one line "error: FILE:LINE: key: what is wrong" and a
+// non-zero exit code (2 bad input, 3 simulation stopped, 1 other failure).
+#include "apps/commands.hpp"
+#include "core/deposition.hpp"
+#include "geometry/input_error.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char** argv) {
+  CLI::App app{"softgrain " SOFTGRAIN_VERSION
+               ": 2D DEM-EFG simulator for soft-rigid granular mixtures (SI units throughout)"};
+  app.set_version_flag("--version", "softgrain " SOFTGRAIN_VERSION);
+  app.require_subcommand(1);
+  sg::app::add_deposit(app);
+  sg::app::add_shapes(app);
+  try {
+    app.parse(argc, argv);
+    return sg::app::run_selected(app);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const sg::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const sg::SimulationError& e) {
+    std::fprintf(stderr, "error: simulation stopped: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

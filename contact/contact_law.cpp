@@ -1,0 +1,76 @@
+#include "contact/contact_law.hpp"
+
+#include <cmath>
+
+namespace sg {
+using geom::Vec2;
+
+void pair_forces(const ContactParams& p, double m_eff, const BodyMotion& a, const BodyMotion& b,
+                 double dt, std::vector<ContactPoint>& points, std::vector<TangentSpring>& springs,
+                 std::vector<TangentSpring>& scratch, ContactEnergy& energy) {
+  scratch.clear();
+  if (points.empty()) {
+    springs.clear();
+    return;
+  }
+  double total_len = 0;
+  for (const ContactPoint& c : points) total_len += c.length;
+  if (total_len <= 0) total_len = 1;  // only zero-depth neighbour points: no dashpot
+  const double cn_pair = 2 * p.damping_ratio * std::sqrt(m_eff * p.kn * total_len);
+  const double ct_pair = 2 * p.damping_ratio * std::sqrt(m_eff * p.kt * total_len);
+  std::size_t h = 0;  // cursor into the previous springs, both sorted by (pass, node)
+  for (ContactPoint& c : points) {
+    const double share = c.length / total_len;
+    const double cn = cn_pair * share, ct = ct_pair * share;
+    const double kt = p.kt * c.length;  // [N/m per m]
+    c.fn = p.kn * c.area;
+    energy.normal += p.kn * c.energy;
+    if (c.length <= 0) {  // outside neighbour of a penetrating node: elastic push only
+      c.ft = Vec2(0, 0);
+      continue;
+    }
+    const Vec2 vrel = a.velocity_at(c.point) - b.velocity_at(c.point);
+    const double vn = vrel.dot(c.normal);
+    const Vec2 vt = vrel - vn * c.normal;
+    // History: previous elastic displacement, turned into the current tangent
+    // line at constant length (rigid rotation of the contact frame).
+    while (h < springs.size() && (springs[h].pass < c.pass ||
+                                  (springs[h].pass == c.pass && springs[h].node < c.node)))
+      ++h;
+    Vec2 xi(0, 0);
+    if (h < springs.size() && springs[h].pass == c.pass && springs[h].node == c.node) {
+      const Vec2 old = springs[h].xi;
+      xi = old - old.dot(c.normal) * c.normal;
+      const double l = xi.norm();
+      if (l > 0) xi *= old.norm() / l;
+    }
+    const double e_old = 0.5 * kt * xi.squaredNorm();
+    xi += vt * dt;
+    c.fn -= cn * vn;
+    Vec2 ft = -kt * xi - ct * vt;
+    const double limit = p.mu * std::max(c.fn, 0.0);
+    const double ftn = ft.norm();
+    bool sliding = false;
+    if (p.mu == 0) {
+      ft = Vec2(0, 0);  // frictionless: no tangential spring at all
+      xi = Vec2(0, 0);
+    } else if (ftn > limit) {
+      // Sliding: the spring holds the Coulomb force.
+      ft = ftn > 0 ? Vec2(ft * (limit / ftn)) : Vec2(0, 0);
+      xi = kt > 0 ? Vec2(-ft / kt) : Vec2(0, 0);
+      sliding = true;
+    }
+    const double e_new = 0.5 * kt * xi.squaredNorm();
+    const double damp_t = sliding ? 0.0 : ct * vt.squaredNorm() * dt;
+    energy.damping += cn * vn * vn * dt + damp_t;
+    // Work taken from the bodies by the tangential force, less what the
+    // dashpot and the spring took: that is what sliding dissipated.
+    if (p.mu > 0) energy.friction += -ft.dot(vt) * dt - damp_t - (e_new - e_old);
+    c.ft = ft;
+    energy.tangential += 0.5 * kt * xi.squaredNorm();
+    if (p.mu > 0) scratch.push_back({c.node, c.pass, xi});
+  }
+  springs.swap(scratch);
+}
+
+}  // namespace sg

@@ -1,0 +1,54 @@
+#pragma once
+// Contact law of one body pair: linear penalty normal force, tangential spring
+// with a Coulomb limit and per-point history, viscous damping from a damping
+// ratio.
+//
+// Damping is set per pair, not per node: the pair's normal stiffness is
+// K = k_n * sum(length_i), its dashpot c = 2 zeta sqrt(m_eff K), shared by the
+// points in proportion to their stiffness. A flat face resting on many nodes
+// then has the same damping ratio as a single-point contact, which is what
+// the damping ratio means to the user (seed 001: zeta = 0.7 for all pairs).
+// The normal force is Kelvin-Voigt, f_n = k_n L d - c v_n, not clipped at 0,
+// so the restitution coefficient is exp(-pi zeta / sqrt(1 - zeta^2)).
+#include "contact/contact_params.hpp"
+#include "contact/narrow_phase.hpp"
+
+#include <vector>
+
+namespace sg {
+
+struct TangentSpring {
+  std::int32_t node;
+  std::uint8_t pass;
+  geom::Vec2 xi;  // [m] elastic tangential displacement
+};
+
+// Velocities are leapfrog half-step velocities v_{n-1/2}: exactly the motion
+// of the positions since the last step, which the tangential spring
+// integrates. (Extrapolating them to the full step for the dashpots made
+// dense packings unstable at the stable step, so it is not done.)
+struct BodyMotion {
+  geom::Vec2 x{0, 0};       // [m] centre of mass (moment arms)
+  geom::Vec2 v{0, 0};       // [m/s] at the half step
+  double omega = 0;         // [rad/s] at the half step
+  geom::Vec2 velocity_at(const geom::Vec2& p) const {
+    const geom::Vec2 r = p - x;
+    return v + omega * geom::Vec2(-r.y(), r.x());
+  }
+};
+
+struct ContactEnergy {
+  double normal = 0;       // [J/m] stored in normal springs now
+  double tangential = 0;   // [J/m] stored in tangential springs now
+  double damping = 0;      // [J/m] dissipated by dashpots this step
+  double friction = 0;     // [J/m] dissipated by sliding this step
+};
+
+// Computes fn and ft of every point (forces on a), and replaces `springs` by
+// the springs of the current points (history carried over by (pass, node)).
+// m_eff [kg/m]: reduced mass of the pair (the body mass for walls).
+void pair_forces(const ContactParams& p, double m_eff, const BodyMotion& a, const BodyMotion& b,
+                 double dt, std::vector<ContactPoint>& points, std::vector<TangentSpring>& springs,
+                 std::vector<TangentSpring>& scratch, ContactEnergy& energy);
+
+}  // namespace sg

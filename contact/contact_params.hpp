@@ -1,0 +1,14 @@
+#pragma once
+// Contact parameters of one material pair. Penalty stiffnesses are pressures
+// per unit penetration (DESIGN.md section 2): the force on a contact node is
+// k * gap * (tributary length of the node), in N per metre of thickness.
+namespace sg {
+
+struct ContactParams {
+  double kn = 1e9;             // [Pa/m] normal penalty stiffness
+  double kt = 1e9;             // [Pa/m] tangential penalty stiffness
+  double mu = 0.5;             // [-] Coulomb friction coefficient
+  double damping_ratio = 0.7;  // [-] viscous damping as a fraction of critical
+};
+
+}  // namespace sg

@@ -1,0 +1,177 @@
+#include "contact/narrow_phase.hpp"
+
+#include <cmath>
+
+namespace sg {
+using geom::Vec2;
+namespace {
+
+// Is world point p inside body b? Fills the closest boundary point (world)
+// and the outward normal of b there (world).
+bool inside_body(const BodyGeom& b, const Vec2& p, double& depth, Vec2& closest, Vec2& out_n,
+                 double& grad) {
+  grad = 1;
+  if (b.disk) {
+    const Vec2 d = p - b.x;
+    const double r = d.norm();
+    if (r >= b.radius || r <= 1e-300) return false;
+    depth = b.radius - r;
+    out_n = d / r;
+    closest = b.x + b.radius * out_n;
+    return true;
+  }
+  ShapeHit hit;
+  if (!b.query->inside(b.to_body(p), hit)) return false;
+  depth = hit.depth;
+  out_n = b.to_world_dir(hit.normal);
+  closest = p + depth * out_n;
+  grad = hit.grad;
+  return true;
+}
+
+struct RawHit {
+  int k;          // node index on the penetrating body
+  double depth;   // [m]
+  Vec2 q;         // [m] p + depth * n
+  Vec2 n;         // outward unit normal of the other body (direction of -grad depth)
+  double grad = 1;  // |grad depth|: scales the force (smooth minimum, shape_query.hpp)
+};
+
+// Points of one pass from its hits (sorted by node), see the header for the
+// potential. weight: 1/2 per pass for two-pass pairs, 1 for walls.
+void emit(const BodyGeom& from, const std::vector<RawHit>& hits, std::uint8_t pass, double sign,
+          double weight, std::vector<ContactPoint>& out) {
+  const int m = static_cast<int>(hits.size()), n = from.n_nodes;
+  if (m == 0) return;
+  const std::size_t first = out.size();
+  for (const RawHit& h : hits) {
+    ContactPoint c;
+    c.node = h.k;
+    c.pass = pass;
+    c.depth = h.depth;
+    c.point = 0.5 * (from.nodes[h.k] + h.q);
+    c.normal = sign * h.n;
+    out.push_back(c);
+  }
+  std::vector<ContactPoint> outside;
+  for (int i = 0; i < m; ++i) {
+    const RawHit& h = hits[i];
+    const Vec2& p = from.nodes[h.k];
+    // Segment to the next node: shared with the next hit if it penetrates too.
+    const int j = (h.k + 1) % n;
+    const int ni = (i + 1) % m;
+    const double L = (from.nodes[j] - p).norm() * weight;
+    const double sa = h.depth;
+    if (m > 1 && hits[ni].k == j) {
+      const double sb = hits[ni].depth;
+      out[first + i].area += L * (2 * sa + sb) / 6;
+      out[first + ni].area += L * (sa + 2 * sb) / 6;
+      out[first + i].energy += L * (sa * sa + sa * sb + sb * sb) / 12;
+      out[first + ni].energy += L * (sa * sa + sa * sb + sb * sb) / 12;
+    }
+    // Segments to outside neighbours, on either side.
+    for (int side = -1; side <= 1; side += 2) {
+      const int nb = (h.k + side + n) % n;
+      const int nh = (i + side + m) % m;
+      if (m > 1 && hits[nh].k == nb) continue;
+      const Vec2& pb = from.nodes[nb];
+      const double Lb = (pb - p).norm() * weight;
+      const double sb = std::min(0.0, -(pb - h.q).dot(h.n));  // depth of the neighbour (< 0)
+      const double den = sa - sb;
+      out[first + i].area += Lb * sa * sa * (2 * sa - 3 * sb) / (6 * den * den);
+      out[first + i].energy += Lb * sa * sa * sa / (6 * den);
+      ContactPoint c;
+      c.node = nb;
+      c.pass = pass;
+      c.point = pb;
+      c.normal = sign * h.n;
+      c.area = Lb * sa * sa * sa / (6 * den * den);
+      outside.push_back(c);
+    }
+  }
+  for (int i = 0; i < m; ++i) {
+    ContactPoint& c = out[first + i];
+    c.length = c.area / c.depth;
+    c.area *= hits[i].grad;  // force = k_n * area * normal = -dU/dp exactly
+  }
+  out.insert(out.end(), outside.begin(), outside.end());
+}
+
+// One pass: nodes of `from` against body `into`. sign = +1 when `from` is a.
+void node_pass(const BodyGeom& from, const BodyGeom& into, std::uint8_t pass, double sign,
+               std::vector<RawHit>& hits, std::vector<ContactPoint>& out) {
+  hits.clear();
+  for (int k = 0; k < from.n_nodes; ++k) {
+    const Vec2& p = from.nodes[k];
+    if (p.x() < into.box.lo.x() || p.x() > into.box.hi.x() || p.y() < into.box.lo.y() ||
+        p.y() > into.box.hi.y())
+      continue;
+    RawHit h;
+    h.k = k;
+    if (inside_body(into, p, h.depth, h.q, h.n, h.grad)) hits.push_back(h);
+  }
+  emit(from, hits, pass, sign, 0.5, out);
+}
+
+bool disk_disk(const BodyGeom& a, const BodyGeom& b, double len, ContactPoint& c) {
+  const Vec2 d = a.x - b.x;
+  const double dist = d.norm();
+  const double overlap = a.radius + b.radius - dist;
+  if (overlap <= 0 || dist <= 1e-300) return false;
+  c.normal = d / dist;
+  c.depth = overlap;
+  c.point = b.x + (b.radius - 0.5 * overlap) * c.normal;
+  c.length = len;
+  c.area = len * overlap;
+  c.energy = 0.5 * len * overlap * overlap;
+  return true;
+}
+}  // namespace
+
+void collide_bodies(const BodyGeom& a, const BodyGeom& b, const NarrowPhaseSettings& s,
+                    std::vector<ContactPoint>& out) {
+  if (!a.box.overlaps(b.box)) return;
+  if (a.disk && b.disk) {
+    ContactPoint c;
+    if (disk_disk(a, b, s.disk_contact_length, c)) out.push_back(c);
+    return;
+  }
+  thread_local std::vector<RawHit> hits;
+  node_pass(a, b, 0, +1.0, hits, out);
+  node_pass(b, a, 1, -1.0, hits, out);
+}
+
+void collide_wall(const BodyGeom& a, const WallGeom& w, const NarrowPhaseSettings& s,
+                  std::vector<ContactPoint>& out) {
+  const Vec2 ab = w.b - w.a;
+  const double len2 = ab.squaredNorm();
+  auto test = [&](const Vec2& p, double extra, ContactPoint& c) {
+    const double gap = (p - w.a).dot(w.normal) - extra;  // < 0: penetrating
+    if (gap >= 0 || gap < -w.reach) return false;
+    const double t = (p - w.a).dot(ab);
+    if (t < 0 || t > len2) return false;
+    c.depth = -gap;
+    c.normal = w.normal;
+    c.point = p - (extra + 0.5 * gap) * w.normal;
+    return true;
+  };
+  if (a.disk) {
+    ContactPoint c;
+    if (test(a.x, a.radius, c)) {
+      c.length = s.disk_contact_length;
+      c.area = c.length * c.depth;
+      c.energy = 0.5 * c.length * c.depth * c.depth;
+      out.push_back(c);
+    }
+    return;
+  }
+  thread_local std::vector<RawHit> hits;
+  hits.clear();
+  for (int k = 0; k < a.n_nodes; ++k) {
+    ContactPoint c;
+    if (test(a.nodes[k], 0.0, c)) hits.push_back({k, c.depth, a.nodes[k] + c.depth * w.normal, w.normal});
+  }
+  emit(a, hits, 0, +1.0, 1.0, out);  // the wall's solid side is behind it: outward = normal
+}
+
+}  // namespace sg

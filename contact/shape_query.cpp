@@ -1,0 +1,108 @@
+#include "contact/shape_query.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sg {
+using geom::Vec2;
+
+ShapeQuery::ShapeQuery(const geom::Contour& outline, double reach, double smooth)
+    : v_(outline), reach_(reach), smooth_(smooth) {
+  const int n = static_cast<int>(v_.size());
+  edge_n_.resize(n);
+  vert_n_.resize(n);
+  Vec2 lo = v_[0], hi = v_[0];
+  for (int i = 0; i < n; ++i) {
+    const Vec2 e = v_[(i + 1) % n] - v_[i];
+    edge_n_[i] = Vec2(e.y(), -e.x()).normalized();  // right of a CCW edge = outside
+    lo = lo.cwiseMin(v_[i]);
+    hi = hi.cwiseMax(v_[i]);
+  }
+  for (int i = 0; i < n; ++i) vert_n_[i] = (edge_n_[(i + n - 1) % n] + edge_n_[i]).normalized();
+  // Cells of about reach/2 keep each list short; at least 4 x 4, at most 64 x 64.
+  const Vec2 ext = hi - lo;
+  cell_ = std::max({ext.x() / 64, ext.y() / 64, std::min(0.5 * reach_, std::max(ext.x(), ext.y()) / 4)});
+  lo_ = lo;
+  nx_ = std::max(1, static_cast<int>(std::ceil(ext.x() / cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(ext.y() / cell_)));
+  std::vector<std::vector<std::int32_t>> lists(static_cast<std::size_t>(nx_) * ny_);
+  for (int i = 0; i < n; ++i) {
+    const Vec2 a = v_[i], b = v_[(i + 1) % n];
+    const Vec2 elo = a.cwiseMin(b).array() - reach_, ehi = a.cwiseMax(b).array() + reach_;
+    const int x0 = std::max(0, static_cast<int>(std::floor((elo.x() - lo_.x()) / cell_)));
+    const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((ehi.x() - lo_.x()) / cell_)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((elo.y() - lo_.y()) / cell_)));
+    const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((ehi.y() - lo_.y()) / cell_)));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) lists[static_cast<std::size_t>(y) * nx_ + x].push_back(i);
+  }
+  cell_start_.assign(lists.size() + 1, 0);
+  for (std::size_t c = 0; c < lists.size(); ++c) {
+    cell_start_[c + 1] = cell_start_[c] + static_cast<std::int32_t>(lists[c].size());
+    cell_edges_.insert(cell_edges_.end(), lists[c].begin(), lists[c].end());
+  }
+}
+
+bool ShapeQuery::inside(const Vec2& p, ShapeHit& hit) const {
+  // Points outside the outline's box can't be inside.
+  const double fx = (p.x() - lo_.x()) / cell_, fy = (p.y() - lo_.y()) / cell_;
+  if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return false;
+  const std::size_t c = static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx);
+  const int n = static_cast<int>(v_.size());
+  double best = reach_ * reach_;
+  int best_edge = -1;
+  double best_t = 0;
+  for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+    const int i = cell_edges_[k];
+    const Vec2& a = v_[i];
+    const Vec2 ab = v_[(i + 1) % n] - a;
+    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const double d2 = (a + t * ab - p).squaredNorm();
+    if (d2 < best) {
+      best = d2;
+      best_edge = i;
+      best_t = t;
+    }
+  }
+  if (best_edge < 0) return false;
+  const Vec2& a = v_[best_edge];
+  const Vec2 q = a + best_t * (v_[(best_edge + 1) % n] - a);
+  // Sign from the closest feature: a vertex uses its pseudo-normal.
+  const Vec2& sign_n = best_t <= 0.0   ? vert_n_[best_edge]
+                       : best_t >= 1.0 ? vert_n_[(best_edge + 1) % n]
+                                       : edge_n_[best_edge];
+  if ((p - q).dot(sign_n) >= 0) return false;
+  const double dmin = std::sqrt(best);
+  if (smooth_ <= 0 || dmin <= 0) {
+    hit.depth = dmin;
+    hit.normal = dmin > 1e-300 ? Vec2((q - p) / dmin) : sign_n;
+    hit.grad = 1;
+    hit.closest = q;
+    return true;
+  }
+  // Smooth minimum over the listed edges, shifted by dmin for round-off.
+  double wsum = 0;
+  Vec2 g(0, 0);  // sum of w_i * unit vector from p to the edge (outward)
+  for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+    const int i = cell_edges_[k];
+    const Vec2& a2 = v_[i];
+    const Vec2 ab = v_[(i + 1) % n] - a2;
+    const double t = std::clamp((p - a2).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const Vec2 qi = a2 + t * ab;
+    const double di = (qi - p).norm();
+    const double w = std::exp(-(di - dmin) / smooth_);
+    if (w < 1e-300 || di <= 1e-300) continue;
+    wsum += w;
+    g += w * (qi - p) / di;
+  }
+  const double ds = dmin - smooth_ * std::log(wsum);
+  if (ds <= 0) return false;
+  g /= wsum;
+  hit.grad = g.norm();
+  hit.normal = g / hit.grad;
+  hit.depth = ds;
+  hit.closest = p + ds * hit.normal;
+  return true;
+}
+
+}  // namespace sg

@@ -1,0 +1,16 @@
+add_library(softgrain_core
+  world.cpp
+  config.cpp
+  deposition.cpp
+  measurements.cpp
+  snapshot.cpp
+  run_output.cpp
+  state_hash.cpp
+)
+target_include_directories(softgrain_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(softgrain_core
+  PUBLIC softgrain_contact softgrain_meshfree softgrain_geometry
+         tomlplusplus::tomlplusplus hdf5::hdf5
+  PRIVATE softgrain_warnings)
+target_compile_definitions(softgrain_core PUBLIC SOFTGRAIN_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(softgrain_core PRIVATE SOFTGRAIN_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -1,0 +1,122 @@
+#include "core/config.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace sg {
+
+ConfigTable::ConfigTable(const toml::table* t, std::string file, std::string prefix, long line)
+    : t_(t), file_(std::move(file)), prefix_(std::move(prefix)), line_(line) {}
+
+void ConfigTable::fail(const std::string& key, const std::string& what) const {
+  long line = line_;
+  if (t_ && t_->contains(key)) line = static_cast<long>(t_->get(key)->source().begin.line);
+  throw InputError(file_, line, prefix_ + key, what);
+}
+
+const toml::node* ConfigTable::get(const std::string& key) {
+  used_.insert(key);
+  return t_ ? t_->get(key) : nullptr;
+}
+
+bool ConfigTable::has(const std::string& key) const { return t_ && t_->contains(key); }
+
+double ConfigTable::number(const std::string& key, double def, Range r) {
+  const toml::node* n = get(key);
+  double v = def;
+  if (n) {
+    if (auto d = n->value_exact<double>()) v = *d;
+    else if (auto i = n->value_exact<std::int64_t>()) v = static_cast<double>(*i);
+    else fail(key, "expected a number");
+    if (!std::isfinite(v)) fail(key, "must be finite");
+  }
+  switch (r) {
+    case Range::positive: if (!(v > 0)) fail(key, "must be > 0, got " + std::to_string(v)); break;
+    case Range::non_negative: if (!(v >= 0)) fail(key, "must be >= 0, got " + std::to_string(v)); break;
+    case Range::fraction: if (!(v >= 0 && v <= 1)) fail(key, "must be in [0, 1], got " + std::to_string(v)); break;
+    case Range::any: break;
+  }
+  return v;
+}
+
+std::int64_t ConfigTable::integer(const std::string& key, std::int64_t def, std::int64_t min_value) {
+  const toml::node* n = get(key);
+  std::int64_t v = def;
+  if (n) {
+    auto i = n->value_exact<std::int64_t>();
+    if (!i) fail(key, "expected an integer");
+    v = *i;
+  }
+  if (v < min_value) fail(key, "must be >= " + std::to_string(min_value) + ", got " + std::to_string(v));
+  return v;
+}
+
+bool ConfigTable::boolean(const std::string& key, bool def) {
+  const toml::node* n = get(key);
+  if (!n) return def;
+  auto b = n->value_exact<bool>();
+  if (!b) fail(key, "expected true or false");
+  return *b;
+}
+
+std::string ConfigTable::string(const std::string& key, const std::string& def) {
+  const toml::node* n = get(key);
+  if (!n) return def;
+  auto s = n->value_exact<std::string>();
+  if (!s) fail(key, "expected a string");
+  return *s;
+}
+
+std::vector<std::string> ConfigTable::strings(const std::string& key, const std::vector<std::string>& def) {
+  const toml::node* n = get(key);
+  if (!n) return def;
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, "expected an array of strings");
+  std::vector<std::string> out;
+  for (const toml::node& e : *a) {
+    auto s = e.value_exact<std::string>();
+    if (!s) fail(key, "expected an array of strings");
+    out.push_back(*s);
+  }
+  return out;
+}
+
+ConfigTable ConfigTable::table(const std::string& key) {
+  const toml::node* n = get(key);
+  if (!n) return ConfigTable(nullptr, file_, prefix_ + key + ".", line_);
+  const toml::table* t = n->as_table();
+  if (!t) fail(key, "expected a table");
+  return ConfigTable(t, file_, prefix_ + key + ".", static_cast<long>(n->source().begin.line));
+}
+
+std::vector<std::string> ConfigTable::keys() const {
+  std::vector<std::string> k;
+  if (t_)
+    for (const auto& [name, node] : *t_) k.emplace_back(name.str());
+  return k;
+}
+
+void ConfigTable::finish() const {
+  if (!t_) return;
+  for (const auto& [name, node] : *t_) {
+    const std::string k(name.str());
+    if (!used_.count(k)) fail(k, "unknown key");
+  }
+}
+
+ConfigFile::ConfigFile(const std::string& path) : path_(path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    doc_ = toml::parse(ss.str(), path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path, static_cast<long>(e.source().begin.line), "",
+                     std::string(e.description()));
+  }
+}
+
+}  // namespace sg

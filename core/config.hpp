@@ -1,0 +1,56 @@
+#pragma once
+// Reading TOML configs with the guarantees of DESIGN.md section 6: every key
+// is looked up through a ConfigTable that knows its file and line, values are
+// checked as they are read, and finish() rejects every key that nobody asked
+// for (a typo must not silently fall back to a default).
+#include "geometry/input_error.hpp"
+
+#include <toml++/toml.h>
+
+#include <cstdint>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace sg {
+
+enum class Range { any, positive, non_negative, fraction };  // fraction: [0, 1]
+
+class ConfigTable {
+ public:
+  ConfigTable(const toml::table* t, std::string file, std::string prefix, long line);
+  double number(const std::string& key, double def, Range r = Range::any);
+  std::int64_t integer(const std::string& key, std::int64_t def, std::int64_t min_value);
+  bool boolean(const std::string& key, bool def);
+  std::string string(const std::string& key, const std::string& def);
+  std::vector<std::string> strings(const std::string& key, const std::vector<std::string>& def);
+  bool has(const std::string& key) const;
+  ConfigTable table(const std::string& key);   // empty table when absent
+  std::vector<std::string> keys() const;       // all keys present (for maps)
+  // Error at a key of this table (line of the key, or of the table).
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  void finish() const;                          // unknown keys -> InputError
+  const std::string& file() const { return file_; }
+
+ private:
+  const toml::node* get(const std::string& key);
+  const toml::table* t_;
+  std::string file_, prefix_;
+  long line_;
+  std::set<std::string> used_;
+};
+
+// A parsed document; owns the toml tree that ConfigTables point into.
+class ConfigFile {
+ public:
+  explicit ConfigFile(const std::string& path);  // InputError if unreadable/invalid
+  ConfigTable root() { return ConfigTable(&doc_, path_, "", 0); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  toml::table doc_;
+};
+
+}  // namespace sg

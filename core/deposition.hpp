@@ -1,0 +1,90 @@
+#pragma once
+// Gravity deposition (seed 001 section 3): N grains on a uniform grid with
+// random orientations settle in a rectangular box until a stated equilibrium
+// criterion holds. The same builder serves the command line, tests and
+// benchmarks.
+#include "contact/contact_params.hpp"
+#include "core/measurements.hpp"
+#include "core/world.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sg {
+
+struct DepositionConfig {
+  std::string source = "<built-in>";  // config file the values came from
+  // [run]
+  std::uint64_t seed = 1;
+  double max_time = 6.0;            // [s] simulated-time limit
+  double output_interval = 0.01;    // [s] between timeseries rows
+  double snapshot_interval = 0.0;   // [s] between snapshots; 0: first and last only
+  double check_interval = 0.02;     // [s] between equilibrium checks
+  // [box]
+  double box_width = 0.8;           // [m]
+  double box_height = 1.6;          // [m] side wall height
+  // [grains]
+  int count = 300;
+  std::vector<std::string> shapes;  // shape files (resolved); empty: data/shapes/angular_1..4
+  double diameter = 0.04;           // [m] equivalent diameter every outline is scaled to
+  double disk_fraction = 0.0;       // [-] rigid disks by number (same diameter)
+  double spacing = 1.05;            // [-] grid pitch / circumscribed diameter
+  double density = 2650;            // [kg/m^3]
+  // [contact] grain-grain and [contact.wall] grain-wall
+  ContactParams grain{1e9, 1e9, 0.5, 0.7};
+  ContactParams wall{1e9, 1e9, 0.01, 0.7};
+  double node_spacing = 0.0025;     // [m]
+  double disk_contact_length = 0;   // [m]; 0: node spacing
+  // [gravity], [time]
+  double gravity = 9.81;            // [m/s^2]
+  double dt_safety = 0.8;           // [-]
+  double dt = 0;                    // [s]; 0: from the stable bound
+  // [equilibrium]: both hold at one check, after min_time
+  double kinetic_ratio = 1e-6;      // [-] mean KE per grain / (mean m g d)
+  double unbalanced_ratio = 0.01;   // [-] mean |F_net| / mean |m g|
+  double min_time = 0.2;            // [s]
+  // [safety]
+  double max_depth_fraction = 0.05; // [-] stop if a penetration exceeds this * d
+};
+
+DepositionConfig read_deposition_config(const std::string& path);  // InputError
+std::string to_toml(const DepositionConfig& c);                    // effective config
+std::vector<std::string> default_shape_files();
+
+// Builds the box and grains; InputError for a box that is too small or
+// grains that overlap at the start (key names the config entry to change).
+World build_deposition(const DepositionConfig& c);
+
+struct DepositionResult {
+  bool equilibrium = false;
+  double time = 0;            // [s] simulated
+  std::int64_t steps = 0;
+  double wall_seconds = 0;    // [s]
+  double kinetic_ratio = 0, unbalanced_ratio = 0;
+  VoidRatio void_ratio;
+  Coordination coordination;
+  double max_depth = 0;       // [m] at the end
+  double max_depth_run = 0;   // [m] largest during the run
+  double energy_residual = 0; // [-] |residual| / gravitational energy released
+  std::uint64_t hash = 0;
+  int outside = 0;            // grains outside the box at the end
+};
+
+struct RunOptions {
+  std::string out_dir;
+  bool force = false;
+  bool progress = true;  // a progress line on stderr when it is a terminal
+};
+
+// Runs and writes the run directory (config.toml, timeseries.csv,
+// summary.json, snapshots/). Throws InputError or SimulationError.
+DepositionResult run_deposition(const DepositionConfig& c, const RunOptions& o);
+
+// A run that went wrong (blow-up): what happened, where, what to change.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace sg

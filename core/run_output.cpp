@@ -1,0 +1,100 @@
+#include "core/run_output.hpp"
+
+#include "geometry/input_error.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace sg {
+namespace fs = std::filesystem;
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    out << content;
+    out.flush();
+    if (!out) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw std::runtime_error("write failed (disk full?): " + tmp);
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  }
+}
+
+RunDirectory::RunDirectory(const std::string& dir, bool force) : dir_(dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw InputError(dir, 0, "", "output path exists and is not a directory");
+    if (!fs::is_empty(dir, ec) && !force)
+      throw InputError(dir, 0, "", "output directory exists and is not empty (use --force to overwrite)");
+  }
+  fs::create_directories(dir + "/snapshots", ec);
+  if (ec) throw InputError(dir, 0, "", "cannot create output directory: " + ec.message());
+  const std::string probe = dir + "/.write_probe";
+  std::ofstream p(probe);
+  if (!p) throw InputError(dir, 0, "", "output directory is not writable");
+  p.close();
+  fs::remove(probe, ec);
+}
+
+void RunDirectory::write(const std::string& name, const std::string& content) const {
+  write_file_atomic(file(name), content);
+}
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string json_quote(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\', o += c;
+    else if (c == '\n') o += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
+    else o += c;
+  }
+  return o + "\"";
+}
+
+Json& Json::num(const std::string& k, double v) { items_.emplace_back(k, json_number(v)); return *this; }
+Json& Json::integer(const std::string& k, std::int64_t v) { items_.emplace_back(k, std::to_string(v)); return *this; }
+Json& Json::boolean(const std::string& k, bool v) { items_.emplace_back(k, v ? "true" : "false"); return *this; }
+Json& Json::str(const std::string& k, const std::string& v) { items_.emplace_back(k, json_quote(v)); return *this; }
+Json& Json::obj(const std::string& k, const Json& v) {
+  items_.emplace_back(k, "\x01" + std::to_string(objects_.size()));
+  objects_.emplace_back(k, v);
+  return *this;
+}
+Json& Json::array(const std::string& k, const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);
+  items_.emplace_back(k, s + "]");
+  return *this;
+}
+
+std::string Json::dump(int indent) const {
+  const std::string pad(indent + 2, ' ');
+  std::string s = "{\n";
+  for (std::size_t i = 0; i < items_.size(); ++i) {
+    const auto& [k, v] = items_[i];
+    s += pad + json_quote(k) + ": ";
+    if (!v.empty() && v[0] == '\x01') s += objects_[std::stoul(v.substr(1))].second.dump(indent + 2);
+    else s += v;
+    s += i + 1 < items_.size() ? ",\n" : "\n";
+  }
+  return s + std::string(indent, ' ') + "}";
+}
+
+}  // namespace sg

@@ -1,0 +1,46 @@
+#pragma once
+// A run writes one directory (DESIGN.md section 6). Every file is written to
+// a temporary name and renamed into place, so a killed run never leaves a
+// half-written file under its final name.
+#include <cstdint>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace sg {
+
+class RunDirectory {
+ public:
+  // Creates dir (and dir/snapshots). An existing non-empty directory is an
+  // error unless force; an unwritable one is an error before the run starts.
+  RunDirectory(const std::string& dir, bool force);
+  const std::string& path() const { return dir_; }
+  std::string file(const std::string& name) const { return dir_ + "/" + name; }
+  void write(const std::string& name, const std::string& content) const;  // atomic
+
+ private:
+  std::string dir_;
+};
+
+void write_file_atomic(const std::string& path, const std::string& content);
+
+// Minimal JSON object writer: enough for summary files, keys in given order.
+class Json {
+ public:
+  Json& num(const std::string& key, double v);
+  Json& integer(const std::string& key, std::int64_t v);
+  Json& boolean(const std::string& key, bool v);
+  Json& str(const std::string& key, const std::string& v);
+  Json& obj(const std::string& key, const Json& v);
+  Json& array(const std::string& key, const std::vector<double>& v);
+  std::string dump(int indent = 0) const;
+
+ private:
+  std::vector<std::pair<std::string, std::string>> items_;  // key, raw JSON value
+  std::vector<std::pair<std::string, Json>> objects_;
+};
+
+std::string json_number(double v);  // finite -> shortest round-trip text, else null
+std::string json_quote(const std::string& s);
+
+}  // namespace sg

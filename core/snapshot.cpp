@@ -1,0 +1,282 @@
+#include "core/snapshot.hpp"
+
+#include "core/run_output.hpp"
+#include "geometry/input_error.hpp"
+
+#include <hdf5.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace sg {
+namespace {
+
+// RAII for HDF5 ids: closes with the matching H5?close.
+struct Id {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  Id(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
+  ~Id() { if (id >= 0) close(id); }
+  Id(const Id&) = delete;
+  Id& operator=(const Id&) = delete;
+  operator hid_t() const { return id; }
+};
+
+void check(herr_t e, const char* what) {
+  if (e < 0) throw std::runtime_error(std::string("HDF5: cannot write ") + what);
+}
+
+template <class T> hid_t h5type();
+template <> hid_t h5type<double>() { return H5T_NATIVE_DOUBLE; }
+template <> hid_t h5type<std::int32_t>() { return H5T_NATIVE_INT32; }
+template <> hid_t h5type<std::int64_t>() { return H5T_NATIVE_INT64; }
+template <> hid_t h5type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+
+// No object timestamps: the same state must give byte-identical files.
+hid_t dataset_plist() {
+  static hid_t p = [] {
+    hid_t q = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_obj_track_times(q, false);
+    return q;
+  }();
+  return p;
+}
+
+hid_t group_plist() {
+  static hid_t p = [] {
+    hid_t q = H5Pcreate(H5P_GROUP_CREATE);
+    H5Pset_obj_track_times(q, false);
+    return q;
+  }();
+  return p;
+}
+
+template <class T>
+void put(hid_t loc, const char* name, const std::vector<T>& v, hsize_t cols = 1) {
+  hsize_t dims[2] = {cols > 1 ? v.size() / cols : v.size(), cols};
+  Id space(H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr), H5Sclose);
+  Id set(H5Dcreate2(loc, name, h5type<T>(), space, H5P_DEFAULT, dataset_plist(), H5P_DEFAULT), H5Dclose);
+  if (set < 0) throw std::runtime_error(std::string("HDF5: cannot create ") + name);
+  if (!v.empty()) check(H5Dwrite(set, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), name);
+}
+
+void put_xy(hid_t loc, const char* name, const std::vector<Vec2>& v) {
+  std::vector<double> flat;
+  flat.reserve(2 * v.size());
+  for (const Vec2& p : v) flat.push_back(p.x()), flat.push_back(p.y());
+  hsize_t dims[2] = {v.size(), 2};
+  Id space(H5Screate_simple(2, dims, nullptr), H5Sclose);
+  Id set(H5Dcreate2(loc, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, dataset_plist(), H5P_DEFAULT), H5Dclose);
+  if (set < 0) throw std::runtime_error(std::string("HDF5: cannot create ") + name);
+  if (!v.empty()) check(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data()), name);
+}
+
+template <class T> void attr(hid_t loc, const char* name, T value) {
+  Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  Id a(H5Acreate2(loc, name, h5type<T>(), space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  check(H5Awrite(a, h5type<T>(), &value), name);
+}
+
+void attr_str(hid_t loc, const char* name, const std::string& s) {
+  Id type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type, s.size() + 1);
+  Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  Id a(H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  check(H5Awrite(a, type, s.c_str()), name);
+}
+
+void write_bodies(const World& w, hid_t file) {
+  Id g(H5Gcreate2(file, "bodies", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  const Bodies& b = w.bodies();
+  std::vector<std::uint8_t> kind;
+  std::vector<double> area;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    kind.push_back(static_cast<std::uint8_t>(b.kind[i]));
+    area.push_back(w.area(static_cast<int>(i)));
+  }
+  put(g, "kind", kind);
+  put(g, "shape", b.shape);
+  put(g, "material", b.material);
+  put_xy(g, "position", b.x);
+  put_xy(g, "velocity", b.v);
+  put(g, "angle", b.theta);
+  put(g, "omega", b.omega);
+  put(g, "mass", b.mass);
+  put(g, "inertia", b.inertia);
+  put(g, "area", area);
+}
+
+void write_contours(const World& w, hid_t file) {
+  Id g(H5Gcreate2(file, "contours", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  std::vector<std::int64_t> off{0};
+  std::vector<Vec2> xy;
+  for (std::size_t i = 0; i < w.bodies().size(); ++i) {
+    const int n = w.node_count(static_cast<int>(i));
+    xy.insert(xy.end(), w.nodes(static_cast<int>(i)), w.nodes(static_cast<int>(i)) + n);
+    off.push_back(off.back() + n);
+  }
+  put(g, "offset", off);
+  put_xy(g, "xy", xy);
+}
+
+void write_shapes(const World& w, hid_t file) {
+  Id g(H5Gcreate2(file, "shapes", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  std::vector<std::int64_t> off{0};
+  std::vector<Vec2> xy;
+  std::vector<double> radius;
+  for (const RigidShape& s : w.shapes()) {
+    xy.insert(xy.end(), s.outline.begin(), s.outline.end());
+    off.push_back(static_cast<std::int64_t>(xy.size()));
+    radius.push_back(s.disk_radius);
+  }
+  put(g, "offset", off);
+  put_xy(g, "outline", xy);
+  put(g, "disk_radius", radius);
+}
+
+void write_walls(const World& w, hid_t file) {
+  Id g(H5Gcreate2(file, "walls", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  std::vector<Vec2> a, b, n, v, f;
+  for (const Wall& wl : w.walls()) {
+    a.push_back(wl.a), b.push_back(wl.b), n.push_back(wl.normal);
+    v.push_back(wl.velocity), f.push_back(wl.force);
+  }
+  put_xy(g, "a", a);
+  put_xy(g, "b", b);
+  put_xy(g, "normal", n);
+  put_xy(g, "velocity", v);
+  put_xy(g, "force", f);
+}
+
+void write_contacts(const World& w, hid_t file) {
+  Id g(H5Gcreate2(file, "contacts", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  std::vector<std::int32_t> a, b, npts, node, pass;
+  std::vector<Vec2> force, cpoint, cnormal, point, normal, pforce;
+  std::vector<double> depth, fn;
+  std::vector<std::int64_t> pair_of_point;
+  for (const PairState& p : w.pairs()) {
+    if (p.points.empty()) continue;
+    Vec2 F(0, 0), P(0, 0), N(0, 0);
+    for (const ContactPoint& c : p.points) {
+      F += c.fn * c.normal + c.ft;
+      N += c.fn * c.normal;
+      P += c.point;
+      pair_of_point.push_back(static_cast<std::int64_t>(a.size()));
+      point.push_back(c.point), normal.push_back(c.normal), depth.push_back(c.depth);
+      fn.push_back(c.fn), pforce.push_back(c.fn * c.normal + c.ft);
+      node.push_back(c.node), pass.push_back(c.pass);
+    }
+    a.push_back(p.id.a), b.push_back(p.id.b), npts.push_back(static_cast<std::int32_t>(p.points.size()));
+    force.push_back(F);
+    cpoint.push_back(P / static_cast<double>(p.points.size()));
+    cnormal.push_back(N.norm() > 0 ? Vec2(N.normalized()) : p.points.front().normal);
+  }
+  put(g, "body_a", a);
+  put(g, "body_b", b);
+  put(g, "point_count", npts);
+  put_xy(g, "force", force);
+  put_xy(g, "point", cpoint);
+  put_xy(g, "normal", cnormal);
+  Id gp(H5Gcreate2(file, "contact_points", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  put(gp, "contact", pair_of_point);
+  put(gp, "node", node);
+  put(gp, "pass", pass);
+  put_xy(gp, "point", point);
+  put_xy(gp, "normal", normal);
+  put(gp, "depth", depth);
+  put(gp, "fn", fn);
+  put_xy(gp, "force", pforce);
+}
+}  // namespace
+
+void write_snapshot(const World& w, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  {
+    Id file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (file < 0) throw std::runtime_error("cannot create snapshot " + tmp);
+    attr_str(file, "schema", "softgrain-snapshot");
+    attr<std::int32_t>(file, "schema_version", snapshot_schema_version);
+    attr_str(file, "softgrain_version", SOFTGRAIN_VERSION);
+    attr<double>(file, "time", w.time());
+    attr<std::int64_t>(file, "step", w.step_count());
+    attr<double>(file, "dt", w.dt());
+    write_bodies(w, file);
+    write_contours(w, file);
+    write_shapes(w, file);
+    write_walls(w, file);
+    write_contacts(w, file);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp);
+}
+
+namespace {
+template <class T>
+std::vector<T> get(hid_t file, const std::string& path, const std::string& fname, int cols) {
+  if (H5Lexists(file, path.substr(0, path.find('/')).c_str(), H5P_DEFAULT) <= 0 ||
+      H5Lexists(file, path.c_str(), H5P_DEFAULT) <= 0)
+    throw InputError(fname, 0, path, "missing dataset");
+  Id set(H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose);
+  Id space(H5Dget_space(set), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  hsize_t dims[2] = {0, 1};
+  if (rank < 1 || rank > 2) throw InputError(fname, 0, path, "unexpected rank");
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  if ((cols > 1 && (rank != 2 || dims[1] != static_cast<hsize_t>(cols))) || (cols == 1 && rank != 1))
+    throw InputError(fname, 0, path, "unexpected shape");
+  std::vector<T> v(dims[0] * (rank == 2 ? dims[1] : 1));
+  if (!v.empty() && H5Dread(set, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+    throw InputError(fname, 0, path, "cannot read");
+  return v;
+}
+
+std::vector<Vec2> get_xy(hid_t file, const std::string& path, const std::string& fname) {
+  const std::vector<double> f = get<double>(file, path, fname, 2);
+  std::vector<Vec2> v(f.size() / 2);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = Vec2(f[2 * i], f[2 * i + 1]);
+  return v;
+}
+}  // namespace
+
+SnapshotData read_snapshot(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become InputError, not HDF5 dumps
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path, 0, "", "not an HDF5 file");
+  Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (file < 0) throw InputError(path, 0, "", "cannot open snapshot");
+  SnapshotData s;
+  if (H5Aexists(file, "schema_version") <= 0) throw InputError(path, 0, "schema_version", "missing attribute");
+  {
+    Id a(H5Aopen(file, "schema_version", H5P_DEFAULT), H5Aclose);
+    H5Aread(a, H5T_NATIVE_INT32, &s.schema_version);
+  }
+  if (s.schema_version != snapshot_schema_version)
+    throw InputError(path, 0, "schema_version", "unsupported version " + std::to_string(s.schema_version));
+  if (H5Aexists(file, "time") > 0) {
+    Id a(H5Aopen(file, "time", H5P_DEFAULT), H5Aclose);
+    H5Aread(a, H5T_NATIVE_DOUBLE, &s.time);
+  }
+  if (H5Aexists(file, "step") > 0) {
+    Id a(H5Aopen(file, "step", H5P_DEFAULT), H5Aclose);
+    H5Aread(a, H5T_NATIVE_INT64, &s.step);
+  }
+  s.kind = get<std::uint8_t>(file, "bodies/kind", path, 1);
+  s.position = get_xy(file, "bodies/position", path);
+  s.velocity = get_xy(file, "bodies/velocity", path);
+  s.angle = get<double>(file, "bodies/angle", path, 1);
+  s.area = get<double>(file, "bodies/area", path, 1);
+  s.contour_offset = get<std::int64_t>(file, "contours/offset", path, 1);
+  s.contour = get_xy(file, "contours/xy", path);
+  s.wall_a = get_xy(file, "walls/a", path);
+  s.wall_b = get_xy(file, "walls/b", path);
+  const std::size_t n = s.kind.size();
+  if (s.position.size() != n || s.velocity.size() != n || s.angle.size() != n || s.area.size() != n ||
+      s.contour_offset.size() != n + 1 || s.wall_a.size() != s.wall_b.size())
+    throw InputError(path, 0, "bodies", "inconsistent array sizes");
+  for (std::size_t i = 0; i < n; ++i)
+    if (s.contour_offset[i] > s.contour_offset[i + 1] || s.contour_offset[i] < 0)
+      throw InputError(path, 0, "contours/offset", "not monotone");
+  if (s.contour_offset.back() != static_cast<std::int64_t>(s.contour.size()))
+    throw InputError(path, 0, "contours/offset", "does not match contours/xy");
+  return s;
+}
+
+}  // namespace sg

@@ -1,0 +1,29 @@
+#pragma once
+// HDF5 snapshots, schema "softgrain-snapshot" version 1 (docs/snapshot_schema.md).
+// Readable from Python with h5py alone; written to NAME.tmp and renamed.
+#include "core/world.hpp"
+
+#include <string>
+#include <vector>
+
+namespace sg {
+
+constexpr int snapshot_schema_version = 1;
+
+void write_snapshot(const World& w, const std::string& path);
+
+// What a reader gets back (enough for analysis tools: contours and walls).
+struct SnapshotData {
+  int schema_version = 0;
+  double time = 0;                       // [s]
+  std::int64_t step = 0;
+  std::vector<std::uint8_t> kind;        // BodyKind per body
+  std::vector<Vec2> position, velocity;  // [m], [m/s]
+  std::vector<double> angle, area;       // [rad], [m^2]
+  std::vector<std::int64_t> contour_offset;  // N+1
+  std::vector<Vec2> contour;             // [m] world contour nodes
+  std::vector<Vec2> wall_a, wall_b;      // [m]
+};
+SnapshotData read_snapshot(const std::string& path);  // InputError on bad files
+
+}  // namespace sg

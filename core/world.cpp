@@ -1,0 +1,364 @@
+#include "core/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace sg {
+
+World::World(WorldSettings s) : settings_(s) {}
+
+int World::add_material(const Material& m) {
+  if (!(m.density > 0)) throw std::invalid_argument("material " + m.name + ": density must be > 0");
+  materials_.push_back(m);
+  const std::size_t n = materials_.size();
+  std::vector<ContactParams> t(n * n);
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    for (std::size_t j = 0; j + 1 < n; ++j) t[i * n + j] = table_[i * (n - 1) + j];
+  table_ = std::move(t);
+  return static_cast<int>(n - 1);
+}
+
+void World::set_contact(int a, int b, const ContactParams& p) {
+  const std::size_t n = materials_.size();
+  table_[a * n + b] = p;
+  table_[b * n + a] = p;
+}
+
+const ContactParams& World::contact(int a, int b) const { return table_[a * materials_.size() + b]; }
+
+int World::add_polygon_shape(const std::string& name, const geom::Contour& outline_in) {
+  if (!geom::is_simple(outline_in)) throw std::invalid_argument("shape " + name + ": outline is not simple");
+  RigidShape s;
+  s.name = name;
+  const geom::Contour ccw = geom::counterclockwise(outline_in);
+  const geom::PolygonProps props = geom::polygon_props(ccw);
+  for (const Vec2& v : ccw) s.outline.push_back(v - props.centroid);
+  s.area = props.area;
+  s.polar = props.polar();
+  s.perimeter = geom::perimeter(s.outline);
+  for (const Vec2& v : s.outline) s.bound_radius = std::max(s.bound_radius, v.norm());
+  s.contour = geom::discretise(s.outline, settings_.node_spacing);
+  // 2A/P is the inradius of any tangential polygon and a fair size scale for
+  // the others: it bounds how deep a penetration can still be resolved.
+  const double inner = 2 * s.area / s.perimeter;
+  s.query = ShapeQuery(s.outline, settings_.reach_fraction * inner,
+                       settings_.smooth_fraction * settings_.node_spacing);
+  shapes_.push_back(std::move(s));
+  return static_cast<int>(shapes_.size() - 1);
+}
+
+int World::add_disk_shape(double radius) {
+  if (!(radius > 0)) throw std::invalid_argument("disk radius must be > 0");
+  RigidShape s;
+  s.name = "disk";
+  s.disk_radius = radius;
+  const int n = std::max(12, static_cast<int>(std::ceil(2 * std::numbers::pi * radius / settings_.node_spacing)));
+  s.outline = geom::circle_polygon(radius, n);
+  s.contour = geom::discretise(s.outline, settings_.node_spacing);
+  s.area = std::numbers::pi * radius * radius;
+  s.polar = 0.5 * s.area * radius * radius;
+  s.perimeter = 2 * std::numbers::pi * radius;
+  s.bound_radius = radius;
+  shapes_.push_back(std::move(s));
+  return static_cast<int>(shapes_.size() - 1);
+}
+
+int World::add_body(int shape, int material, Vec2 x, double theta) {
+  const RigidShape& s = shapes_.at(shape);
+  const double rho = materials_.at(material).density;
+  bodies_.kind.push_back(s.disk_radius > 0 ? BodyKind::disk : BodyKind::polygon);
+  bodies_.shape.push_back(shape);
+  bodies_.material.push_back(material);
+  bodies_.x.push_back(x);
+  bodies_.v.emplace_back(0, 0);
+  bodies_.f.emplace_back(0, 0);
+  bodies_.theta.push_back(theta);
+  bodies_.omega.push_back(0);
+  bodies_.torque.push_back(0);
+  bodies_.mass.push_back(rho * s.area);
+  bodies_.inertia.push_back(rho * s.polar);
+  node_start_.push_back(node_start_.back() + static_cast<int>(s.contour.nodes.size()));
+  return static_cast<int>(bodies_.size() - 1);
+}
+
+int World::add_wall(const Wall& w) {
+  walls_.push_back(w);
+  walls_.back().normal = w.normal.normalized();
+  return static_cast<int>(walls_.size() - 1);
+}
+
+geom::Contour World::outline_world(int i) const {
+  return geom::transformed(shapes_[bodies_.shape[i]].outline, bodies_.theta[i], bodies_.x[i]);
+}
+
+void World::initialise() {
+  const std::size_t n = bodies_.size();
+  node_world_.resize(node_start_.back());
+  boxes_.resize(n);
+  cos_.resize(n);
+  sin_.resize(n);
+  double rmin = INFINITY;
+  for (const RigidShape& s : shapes_) rmin = std::min(rmin, s.bound_radius);
+  margin_ = settings_.verlet_margin > 0 ? settings_.verlet_margin : 0.15 * (std::isfinite(rmin) ? rmin : 0.01);
+  if (settings_.disk_contact_length <= 0) settings_.disk_contact_length = settings_.node_spacing;
+  dt_bound_ = compute_stable_dt();
+  if (settings_.dt > 0) {
+    if (settings_.dt > dt_bound_)
+      throw std::invalid_argument("time.dt = " + std::to_string(settings_.dt) +
+                                  " s exceeds the stable bound " + std::to_string(dt_bound_) + " s");
+    dt_ = settings_.dt;
+  } else {
+    dt_ = settings_.dt_safety * dt_bound_;
+  }
+  pairs_.clear();
+  ref_x_.clear();  // forces a broad-phase build on the first step
+  initialised_ = true;
+}
+
+// The highest frequency a body can reach is bounded by its total contact
+// stiffness acting at its largest lever arm: omega^2 <= 2 K (1/m + r_b^2/I),
+// with K = k_max * (contour length that can touch: the whole perimeter for a
+// polygon, six neighbours for a disk) and the factor 2 for the relative motion
+// of two equal bodies. Dashpots lower the critical step of the explicit
+// scheme to 2/omega (sqrt(1 + zeta^2) - zeta). The bound is rigorous for the
+// linear penalty model, so the safety factor only covers nonlinearity.
+double World::compute_stable_dt() const {
+  double best = INFINITY;
+  const std::size_t nm = materials_.size();
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const RigidShape& s = shapes_[bodies_.shape[i]];
+    double k = 0, zeta = 0;
+    for (std::size_t m = 0; m < nm; ++m) {
+      const ContactParams& p = contact(bodies_.material[i], static_cast<int>(m));
+      k = std::max({k, p.kn, p.kt});
+      zeta = std::max(zeta, p.damping_ratio);
+    }
+    const double len = s.disk_radius > 0 ? 6 * settings_.disk_contact_length : s.perimeter;
+    const double r = s.bound_radius;
+    const double w2 = 2 * k * len * (1 / bodies_.mass[i] + r * r / bodies_.inertia[i]);
+    if (w2 <= 0) continue;
+    best = std::min(best, 2 / std::sqrt(w2) * (std::sqrt(1 + zeta * zeta) - zeta));
+  }
+  if (!std::isfinite(best)) best = 1e-4;  // no contacts possible: free flight
+  return best;
+}
+
+void World::step() {
+  if (!initialised_) initialise();
+  update_contours();
+  broad_phase();
+  narrow_phase();
+  contact_forces();
+  internal_forces();
+  integrate();
+  control();
+  time_ += dt_;
+  ++step_;
+}
+
+void World::detect_contacts() {
+  if (!initialised_) initialise();
+  update_contours();
+  broad_phase();
+  narrow_phase();
+}
+
+// --- 1. update_contours: rigid contours from the poses ----------------------
+void World::update_contours() {
+  StageTimer t(profile_, Stage::update_contours);
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const RigidShape& s = shapes_[bodies_.shape[i]];
+    const double c = std::cos(bodies_.theta[i]), sn = std::sin(bodies_.theta[i]);
+    cos_[i] = c;
+    sin_[i] = sn;
+    const Vec2 x = bodies_.x[i];
+    Vec2* out = &node_world_[node_start_[i]];
+    Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+    for (const Vec2& p : s.contour.nodes) {
+      *out = Vec2(c * p.x() - sn * p.y() + x.x(), sn * p.x() + c * p.y() + x.y());
+      lo = lo.cwiseMin(*out);
+      hi = hi.cwiseMax(*out);
+      ++out;
+    }
+    if (s.disk_radius > 0) {
+      lo = x.array() - s.disk_radius;
+      hi = x.array() + s.disk_radius;
+    }
+    boxes_[i] = {lo, hi};
+  }
+}
+
+// --- 2. broad_phase: candidate pairs, rebuilt when something moved far ------
+bool World::needs_rebuild() const {
+  if (ref_x_.size() != bodies_.size() || ref_wall_.size() != walls_.size()) return true;
+  const double half = 0.5 * margin_;
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const double r = shapes_[bodies_.shape[i]].bound_radius;
+    if ((bodies_.x[i] - ref_x_[i]).norm() + std::abs(bodies_.theta[i] - ref_theta_[i]) * r > half)
+      return true;
+  }
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    if ((walls_[w].a - ref_wall_[w]).norm() > half) return true;
+  return false;
+}
+
+void World::rebuild_candidates() {
+  std::vector<Aabb> wall_boxes;
+  for (const Wall& w : walls_) wall_boxes.push_back({w.a.cwiseMin(w.b), w.a.cwiseMax(w.b)});
+  const std::vector<CandidatePair> cand = find_candidates(boxes_, wall_boxes, margin_);
+  // Carry the tangential history of pairs that stay candidates (both sorted).
+  std::vector<PairState> next(cand.size());
+  for (std::size_t k = 0; k < cand.size(); ++k) next[k].id = cand[k];
+  // Small maps: match by binary search over the old list sorted by id.
+  std::vector<std::size_t> order(pairs_.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return pairs_[x].id < pairs_[y].id; });
+  for (PairState& p : next) {
+    auto it = std::lower_bound(order.begin(), order.end(), p.id,
+                               [&](std::size_t k, const CandidatePair& id) { return pairs_[k].id < id; });
+    if (it != order.end() && pairs_[*it].id == p.id) p.springs = std::move(pairs_[*it].springs);
+  }
+  pairs_ = std::move(next);
+  ref_x_ = bodies_.x;
+  ref_theta_ = bodies_.theta;
+  ref_wall_.clear();
+  for (const Wall& w : walls_) ref_wall_.push_back(w.a);
+}
+
+void World::broad_phase() {
+  StageTimer t(profile_, Stage::broad_phase);
+  if (needs_rebuild()) rebuild_candidates();
+}
+
+// --- 3. narrow_phase: node-to-segment points, disk and wall fast paths -------
+BodyGeom World::geom_of(int i) const {
+  const RigidShape& s = shapes_[bodies_.shape[i]];
+  BodyGeom g;
+  g.disk = s.disk_radius > 0;
+  g.x = bodies_.x[i];
+  g.cos_t = cos_[i];
+  g.sin_t = sin_[i];
+  g.radius = s.disk_radius;
+  g.query = &s.query;
+  g.nodes = &node_world_[node_start_[i]];
+  g.tributary = s.contour.tributary.data();
+  g.n_nodes = node_count(i);
+  g.box = boxes_[i];
+  return g;
+}
+
+void World::narrow_phase() {
+  StageTimer t(profile_, Stage::narrow_phase);
+  NarrowPhaseSettings ns{settings_.disk_contact_length};
+  double wall_reach = 0;
+  for (const RigidShape& s : shapes_) wall_reach = std::max(wall_reach, s.bound_radius);
+  stats_.max_depth = 0;
+  stats_.contact_points = 0;
+  stats_.body_contacts = 0;
+  for (PairState& p : pairs_) {
+    p.points.clear();
+    const BodyGeom a = geom_of(p.id.a);
+    if (p.id.b >= 0) {
+      collide_bodies(a, geom_of(p.id.b), ns, p.points);
+      if (!p.points.empty()) ++stats_.body_contacts;
+    } else {
+      const Wall& w = walls_[-(p.id.b + 1)];
+      collide_wall(a, WallGeom{w.a, w.b, w.normal, wall_reach}, ns, p.points);
+    }
+    stats_.contact_points += static_cast<int>(p.points.size());
+    for (const ContactPoint& c : p.points) stats_.max_depth = std::max(stats_.max_depth, c.depth);
+  }
+}
+
+// --- 4. contact_forces: penalty, friction, damping; energy terms ------------
+void World::contact_forces() {
+  StageTimer t(profile_, Stage::contact_forces);
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    bodies_.f[i] = Vec2(0, 0);
+    bodies_.torque[i] = 0;
+  }
+  for (Wall& w : walls_) w.force = Vec2(0, 0);
+  ContactEnergy e;
+  for (PairState& p : pairs_) {
+    if (p.points.empty()) {
+      p.springs.clear();
+      continue;
+    }
+    const int a = p.id.a;
+    const bool wall = p.id.b < 0;
+    const int b = wall ? -(p.id.b + 1) : p.id.b;
+    BodyMotion ma{bodies_.x[a], bodies_.v[a], bodies_.omega[a]}, mb;
+    double m_eff = bodies_.mass[a];
+    int mat_b;
+    if (wall) {
+      mb.v = walls_[b].velocity;
+      mat_b = walls_[b].material;
+    } else {
+      mb = {bodies_.x[b], bodies_.v[b], bodies_.omega[b]};
+      m_eff = bodies_.mass[a] * bodies_.mass[b] / (bodies_.mass[a] + bodies_.mass[b]);
+      mat_b = bodies_.material[b];
+    }
+    pair_forces(contact(bodies_.material[a], mat_b), m_eff, ma, mb, dt_, p.points, p.springs,
+                scratch_, e);
+    for (const ContactPoint& c : p.points) {
+      const Vec2 F = c.fn * c.normal + c.ft;
+      const Vec2 ra = c.point - bodies_.x[a];
+      bodies_.f[a] += F;
+      bodies_.torque[a] += ra.x() * F.y() - ra.y() * F.x();
+      if (wall) {
+        walls_[b].force -= F;
+        energy_.wall_work += F.dot(walls_[b].velocity) * dt_;
+      } else {
+        const Vec2 rb = c.point - bodies_.x[b];
+        bodies_.f[b] -= F;
+        bodies_.torque[b] -= rb.x() * F.y() - rb.y() * F.x();
+      }
+    }
+  }
+  energy_.stored = e.normal + e.tangential;
+  energy_.damping += e.damping;
+  energy_.friction += e.friction;
+}
+
+// --- 5. internal_forces: EFG soft bodies (none yet in a rigid world) --------
+void World::internal_forces() { StageTimer t(profile_, Stage::internal_forces); }
+
+// --- 6. integrate: leapfrog -------------------------------------------------
+void World::integrate() {
+  StageTimer t(profile_, Stage::integrate);
+  const Vec2 g = settings_.gravity;
+  double ke = 0, pe = 0, unbalanced = 0, weight = 0, vmax = 0;
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    const double m = bodies_.mass[i], I = bodies_.inertia[i];
+    const Vec2 f = bodies_.f[i] + m * g;
+    const Vec2 v_new = bodies_.v[i] + dt_ * f / m;
+    const double w_new = bodies_.omega[i] + dt_ * bodies_.torque[i] / I;
+    ke += 0.5 * (m * bodies_.v[i].dot(v_new) + I * bodies_.omega[i] * w_new);
+    pe -= m * g.dot(bodies_.x[i]);
+    unbalanced += f.norm();
+    weight += m * g.norm();
+    bodies_.v[i] = v_new;
+    bodies_.omega[i] = w_new;
+    bodies_.x[i] += dt_ * v_new;
+    bodies_.theta[i] += dt_ * w_new;
+    vmax = std::max(vmax, v_new.norm());
+  }
+  energy_.kinetic = ke;
+  energy_.gravity = pe;
+  stats_.unbalanced_ratio = weight > 0 ? unbalanced / weight : 0;
+  stats_.max_speed = vmax;
+  if (step_ == 0) energy_.initial = energy_.total();
+}
+
+// --- 7. control: prescribed wall motion -------------------------------------
+void World::control() {
+  StageTimer t(profile_, Stage::control);
+  for (Wall& w : walls_) {
+    w.a += dt_ * w.velocity;
+    w.b += dt_ * w.velocity;
+  }
+}
+
+}  // namespace sg

@@ -1,0 +1,189 @@
+#pragma once
+// The World owns every body, wall and contact as flat arrays; everything else
+// refers to bodies by index. One call of step() runs the stages of DESIGN.md
+// section 3 in order, each timed into `profile`:
+//   update_contours -> broad_phase -> narrow_phase -> contact_forces ->
+//   internal_forces -> integrate -> control   (record is the protocol's)
+// Integration is leapfrog (semi-implicit Euler, symplectic): forces at x_n
+// with velocities v_{n-1/2}, then v_{n+1/2} = v_{n-1/2} + dt a_n and
+// x_{n+1} = x_n + dt v_{n+1/2}. Kinetic energy at step n is the leapfrog
+// estimate 1/2 m v_{n-1/2} . v_{n+1/2}, which keeps the energy balance free of
+// the O(dt) offset that either half-step velocity alone would show.
+#include "contact/broad_phase.hpp"
+#include "contact/contact_law.hpp"
+#include "contact/contact_params.hpp"
+#include "contact/narrow_phase.hpp"
+#include "contact/shape_query.hpp"
+#include "core/profile.hpp"
+#include "geometry/contour.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sg {
+
+using geom::Vec2;
+
+enum class BodyKind : std::uint8_t { polygon = 0, disk = 1 };
+
+struct Material {
+  std::string name;
+  double density = 2650;  // [kg/m^3]; 2D: mass per metre = density * area
+};
+
+// A rigid outline shared by all bodies that use it (body frame, centroid at 0).
+struct RigidShape {
+  std::string name;
+  geom::Contour outline;          // [m] CCW vertices
+  geom::ContourNodes contour;     // [m] contact nodes and tributary lengths
+  ShapeQuery query;
+  double area = 0;                // [m^2]
+  double polar = 0;               // [m^4] polar second moment about the centroid
+  double bound_radius = 0;        // [m] farthest vertex from the centroid
+  double perimeter = 0;           // [m]
+  double disk_radius = 0;         // [m] > 0 for disks (outline is the node ring)
+};
+
+struct Wall {
+  std::string name;
+  Vec2 a{0, 0}, b{0, 0};          // [m] end points
+  Vec2 normal{0, 1};              // unit, towards the grains
+  Vec2 velocity{0, 0};            // [m/s] prescribed
+  int material = 0;
+  Vec2 force{0, 0};               // [N/m] force of the grains on the wall, last step
+};
+
+// Bodies as structure of arrays (hot state read by every stage).
+struct Bodies {
+  std::vector<BodyKind> kind;
+  std::vector<std::int32_t> shape, material;
+  std::vector<Vec2> x, v, f;        // [m], [m/s], [N/m]
+  std::vector<double> theta, omega, torque;  // [rad], [rad/s], [N m/m]
+  std::vector<double> mass, inertia;         // [kg/m], [kg m^2/m]
+  std::size_t size() const { return kind.size(); }
+};
+
+struct PairState {
+  CandidatePair id;
+  std::vector<ContactPoint> points;   // this step
+  std::vector<TangentSpring> springs; // tangential history by (pass, node)
+};
+
+struct EnergyBalance {
+  double kinetic = 0;      // [J/m] at the current step
+  double gravity = 0;      // [J/m] potential, zero at y = 0
+  double stored = 0;       // [J/m] contact springs, normal + tangential
+  double damping = 0;      // [J/m] dissipated by dashpots, cumulative
+  double friction = 0;     // [J/m] dissipated by sliding, cumulative
+  double wall_work = 0;    // [J/m] work done by moving walls on the grains, cumulative
+  double initial = 0;      // [J/m] total at step 0
+  double total() const { return kinetic + gravity + stored + damping + friction - wall_work; }
+  double residual() const { return total() - initial; }
+};
+
+struct StepStats {
+  double max_depth = 0;          // [m] deepest penetration this step
+  int contact_points = 0;
+  int body_contacts = 0;         // body-body pairs with at least one point
+  double unbalanced_ratio = 0;   // mean |F_net| / mean |m g| (or 0 without gravity)
+  double max_speed = 0;          // [m/s]
+};
+
+struct WorldSettings {
+  Vec2 gravity{0, -9.81};          // [m/s^2]
+  double dt_safety = 0.8;          // [-] fraction of the stable-step bound used
+  double dt = 0;                   // [s] explicit step; 0: from the bound (default)
+  double verlet_margin = 0;        // [m] broad-phase margin; 0: 0.15 of the smallest bound radius
+  double disk_contact_length = 0;  // [m] stiffness length of analytic disk contacts; 0: node spacing
+  double node_spacing = 0.0025;    // [m] contact node spacing on outlines
+  double reach_fraction = 0.5;     // [-] deepest detected penetration / inscribed size
+  double smooth_fraction = 0.05;   // [-] smooth-minimum width / node spacing (shape_query.hpp)
+};
+
+class World {
+ public:
+  explicit World(WorldSettings s = {});
+
+  // Setup. Materials, shapes and walls first; bodies refer to them by index.
+  int add_material(const Material& m);
+  int add_polygon_shape(const std::string& name, const geom::Contour& outline);
+  int add_disk_shape(double radius);
+  int add_body(int shape, int material, Vec2 x, double theta);
+  int add_wall(const Wall& w);
+  void set_contact(int mat_a, int mat_b, const ContactParams& p);
+  // Computes dt and the initial energy; call after setup, before step().
+  void initialise();
+
+  void step();
+  // Contours, candidates and contact points of the current state, no forces
+  // (used to check an initial configuration before it runs).
+  void detect_contacts();
+
+  // Read access.
+  const WorldSettings& settings() const { return settings_; }
+  const Bodies& bodies() const { return bodies_; }
+  Bodies& bodies() { return bodies_; }
+  const std::vector<RigidShape>& shapes() const { return shapes_; }
+  const std::vector<Material>& materials() const { return materials_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  std::vector<Wall>& walls() { return walls_; }
+  const std::vector<PairState>& pairs() const { return pairs_; }
+  const ContactParams& contact(int mat_a, int mat_b) const;
+  const EnergyBalance& energy() const { return energy_; }
+  const StepStats& stats() const { return stats_; }
+  const Profile& profile() const { return profile_; }
+  Profile& profile() { return profile_; }
+  double dt() const { return dt_; }
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  double stable_dt_bound() const { return dt_bound_; }
+  // World positions of body i's contour nodes (valid after a step).
+  const Vec2* nodes(int i) const { return &node_world_[node_start_[i]]; }
+  int node_count(int i) const { return node_start_[i + 1] - node_start_[i]; }
+  Aabb box(int i) const { return boxes_[i]; }
+  // Outline of body i in world coordinates (vertices only).
+  geom::Contour outline_world(int i) const;
+  double area(int i) const { return shapes_[bodies_.shape[i]].area; }
+
+ private:
+  void update_contours();
+  void broad_phase();
+  void narrow_phase();
+  void contact_forces();
+  void internal_forces();
+  void integrate();
+  void control();
+  void rebuild_candidates();
+  bool needs_rebuild() const;
+  BodyGeom geom_of(int i) const;
+  double compute_stable_dt() const;
+  double potential_energy() const;
+
+  WorldSettings settings_;
+  std::vector<Material> materials_;
+  std::vector<RigidShape> shapes_;
+  std::vector<ContactParams> table_;  // materials^2, symmetric
+  Bodies bodies_;
+  std::vector<Wall> walls_;
+  std::vector<PairState> pairs_;
+  std::vector<TangentSpring> scratch_;
+  // Contours and boxes, refreshed by update_contours.
+  std::vector<int> node_start_{0};
+  std::vector<Vec2> node_world_;
+  std::vector<Aabb> boxes_;
+  std::vector<double> cos_, sin_;
+  // Broad-phase reference poses.
+  std::vector<Vec2> ref_x_;
+  std::vector<double> ref_theta_;
+  std::vector<Vec2> ref_wall_;
+  double margin_ = 0;
+  double dt_ = 0, dt_bound_ = 0, time_ = 0;
+  std::int64_t step_ = 0;
+  bool initialised_ = false;
+  EnergyBalance energy_;
+  StepStats stats_;
+  Profile profile_;
+};
+
+}  // namespace sg

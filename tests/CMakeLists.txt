@@ -1,0 +1,25 @@
+include(GoogleTest)
+file(GLOB SOFTGRAIN_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+file(GLOB SOFTGRAIN_VALIDATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
+file(GLOB SOFTGRAIN_REGRESSION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
+
+function(softgrain_test_exe name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE softgrain_core GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SOFTGRAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             SOFTGRAIN_BINARY="$<TARGET_FILE:softgrain>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+softgrain_test_exe(unit_tests ${SOFTGRAIN_UNIT_TESTS})
+softgrain_test_exe(validation_tests ${SOFTGRAIN_VALIDATION_TESTS})
+if(SOFTGRAIN_REGRESSION_TESTS)
+  softgrain_test_exe(regression_tests ${SOFTGRAIN_REGRESSION_TESTS})
+  add_dependencies(regression_tests softgrain)
+endif()
+target_include_directories(validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+if(SOFTGRAIN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

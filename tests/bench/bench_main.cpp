@@ -1,0 +1,88 @@
+// softgrain benchmarks: one entry point, a table on stdout and a CSV file.
+//   softgrain_bench [OUT.csv] [--steps N]
+// 1. 400 angular grains, seed-001 parameters, deposition steps per second.
+// 2. 2000 rigid disks, the system of shared/bench (LAMMPS peer input), with
+//    LAMMPS run on the same machine in the same benchmark when `lmp` exists.
+// Numbers are measurements of this machine: compare ratios, not seconds.
+#include "core/deposition.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+namespace {
+using clk = std::chrono::steady_clock;
+
+double seconds_since(clk::time_point t0) { return std::chrono::duration<double>(clk::now() - t0).count(); }
+
+double run_steps(sg::World& w, int steps) {
+  w.step();  // first step builds the candidate list
+  const auto t0 = clk::now();
+  for (int i = 0; i < steps; ++i) w.step();
+  return seconds_since(t0);
+}
+
+struct Row { std::string name; int bodies; int steps; double seconds; std::string note; };
+
+Row angular_400(int steps) {
+  sg::DepositionConfig c;
+  c.count = 400;
+  c.box_width = 1.0;
+  c.box_height = 2.0;
+  sg::World w = sg::build_deposition(c);
+  const double s = run_steps(w, steps);
+  return {"deposition_400_angular", 400, steps, s, "seed-001 parameters, dt " + std::to_string(w.dt())};
+}
+
+Row disks_2000(int steps) {
+  // shared/bench/README.md: k = 1e6 N/m per contact, dt = 2e-5 s, mu = 0.5.
+  sg::DepositionConfig c;
+  c.count = 2000;
+  c.disk_fraction = 1.0;
+  c.box_width = 2.0;
+  c.box_height = 4.0;
+  c.spacing = 1.2;
+  c.disk_contact_length = 0.0025;
+  c.grain = {1e6 / 0.0025, 2.0 / 7.0 * 1e6 / 0.0025, 0.5, 0.03};
+  c.wall = c.grain;
+  c.dt = 2e-5;
+  sg::World w = sg::build_deposition(c);
+  const double s = run_steps(w, steps);
+  return {"deposition_2000_disks", 2000, steps, s, "Hookean disks, dt 2e-5 s"};
+}
+
+Row lammps_2000(int steps) {
+  const std::string in = std::string(SOFTGRAIN_SOURCE_DIR) + "/../shared/bench/lammps_disk_deposition_2d.in";
+  if (std::system("command -v lmp > /dev/null 2>&1") != 0) return {"lammps_2000_disks", 2000, 0, 0, "lmp not installed"};
+  const std::string cmd = "sed 's/^run 50000/run " + std::to_string(steps) + "/' " + in +
+                          " > /tmp/sg_lmp.in && lmp -in /tmp/sg_lmp.in -log none > /dev/null 2>&1";
+  const auto t0 = clk::now();
+  const int rc = std::system(cmd.c_str());
+  return {"lammps_2000_disks", 2000, steps, seconds_since(t0), rc ? "lmp failed" : "whole lmp process"};
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string out = "bench.csv";
+  int steps = 5000;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--steps" && i + 1 < argc) steps = std::atoi(argv[++i]);
+    else out = a;
+  }
+  std::vector<Row> rows{angular_400(steps), disks_2000(steps), lammps_2000(steps)};
+  std::printf("%-26s %7s %7s %10s %14s  %s\n", "benchmark", "bodies", "steps", "seconds", "steps/s", "note");
+  std::ofstream csv(out);
+  csv << "benchmark,bodies,steps,seconds,steps_per_second,body_steps_per_second,note\n";
+  for (const Row& r : rows) {
+    const double sps = r.seconds > 0 ? r.steps / r.seconds : 0;
+    std::printf("%-26s %7d %7d %10.3f %14.1f  %s\n", r.name.c_str(), r.bodies, r.steps, r.seconds, sps, r.note.c_str());
+    csv << r.name << ',' << r.bodies << ',' << r.steps << ',' << r.seconds << ',' << sps << ',' << sps * r.bodies << ",\"" << r.note << "\"\n";
+  }
+  if (rows[1].seconds > 0 && rows[2].seconds > 0)
+    std::printf("softgrain / LAMMPS time ratio (2000 disks): %.2f\n", rows[1].seconds / rows[2].seconds);
+  std::printf("wrote %s\n", out.c_str());
+  return 0;
+}
