@@ -42,8 +42,10 @@ std::string write_config(const std::string& name, const std::string& body) {
 const std::string shapes = "shapes = [\"" SOFTGRAIN_SOURCE_DIR "/data/shapes/angular_1.toml\"]\n";
 
 void expect_error(const std::string& body, const std::string& fragment, int line) {
-  const std::string cfg = write_config("bad.toml", body);
-  const std::string out = tmp("bad_run");
+  // ctest runs tests in parallel: one file name per test.
+  const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string cfg = write_config(name + ".toml", body);
+  const std::string out = tmp(name + "_run");
   fs::remove_all(out);
   const Result r = run("deposit " + cfg + " -o " + out + " -q");
   EXPECT_EQ(r.code, 2) << r.out;
@@ -75,7 +77,7 @@ TEST(BadInput, ExistingRunDirectoryNeedsForce) {
   const std::string out = tmp("existing_run");
   fs::create_directories(out);
   std::ofstream(out + "/keep.txt") << "results";
-  const std::string cfg = write_config("ok.toml", "[run]\nmax_time = 0.01\n[grains]\ncount = 4\n" + shapes);
+  const std::string cfg = write_config("existing_ok.toml", "[run]\nmax_time = 0.01\n[grains]\ncount = 4\n" + shapes);
   const Result r = run("deposit " + cfg + " -o " + out + " -q");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--force"), std::string::npos) << r.out;
