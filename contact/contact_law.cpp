@@ -10,6 +10,7 @@ void pair_forces(const ContactParams& p, double m_eff, const BodyMotion& a, cons
                  std::vector<TangentSpring>& scratch, ContactEnergy& energy) {
   scratch.clear();
   if (points.empty()) {
+    for (const TangentSpring& t : springs) energy.friction += t.et;  // released
     springs.clear();
     return;
   }
@@ -35,18 +36,26 @@ void pair_forces(const ContactParams& p, double m_eff, const BodyMotion& a, cons
     // History: previous elastic displacement, turned into the current tangent
     // line at constant length (rigid rotation of the contact frame).
     while (h < springs.size() && (springs[h].pass < c.pass ||
-                                  (springs[h].pass == c.pass && springs[h].node < c.node)))
+                                  (springs[h].pass == c.pass && springs[h].node < c.node))) {
+      energy.friction += springs[h].et;  // a released spring's energy is lost
       ++h;
-    Vec2 xi(0, 0);
+    }
+    Vec2 xi(0, 0), ft_prev(0, 0), fd_prev(0, 0);
+    double e_old = 0;
     if (h < springs.size() && springs[h].pass == c.pass && springs[h].node == c.node) {
       const Vec2 old = springs[h].xi;
       xi = old - old.dot(c.normal) * c.normal;
       const double l = xi.norm();
       if (l > 0) xi *= old.norm() / l;
+      ft_prev = springs[h].ft;
+      fd_prev = springs[h].fd;
+      e_old = springs[h].et;
+      ++h;
     }
-    const double e_old = 0.5 * kt * xi.squaredNorm();
+    const Vec2 dx = vrel * dt;  // relative displacement since the last step
     xi += vt * dt;
     c.fn -= cn * vn;
+    Vec2 fd = -cn * vn * c.normal - ct * vt;
     Vec2 ft = -kt * xi - ct * vt;
     const double limit = p.mu * std::max(c.fn, 0.0);
     const double ftn = ft.norm();
@@ -60,16 +69,16 @@ void pair_forces(const ContactParams& p, double m_eff, const BodyMotion& a, cons
       xi = kt > 0 ? Vec2(-ft / kt) : Vec2(0, 0);
       sliding = true;
     }
+    if (p.mu == 0 || sliding) fd = -cn * vn * c.normal;  // no tangential dashpot then
+    const Vec2 fs = ft - (fd - fd.dot(c.normal) * c.normal);  // spring or sliding part
     const double e_new = 0.5 * kt * xi.squaredNorm();
-    const double damp_t = sliding ? 0.0 : ct * vt.squaredNorm() * dt;
-    energy.damping += cn * vn * vn * dt + damp_t;
-    // Work taken from the bodies by the tangential force, less what the
-    // dashpot and the spring took: that is what sliding dissipated.
-    if (p.mu > 0) energy.friction += -ft.dot(vt) * dt - damp_t - (e_new - e_old);
+    energy.damping -= 0.5 * (fd_prev + fd).dot(dx);
+    energy.friction -= 0.5 * (ft_prev + fs).dot(dx) + (e_new - e_old);
     c.ft = ft;
-    energy.tangential += 0.5 * kt * xi.squaredNorm();
-    if (p.mu > 0) scratch.push_back({c.node, c.pass, xi});
+    energy.tangential += e_new;
+    scratch.push_back({c.node, c.pass, xi, fs, fd, e_new});
   }
+  for (; h < springs.size(); ++h) energy.friction += springs[h].et;
   springs.swap(scratch);
 }
 

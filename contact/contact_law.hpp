@@ -17,10 +17,14 @@
 
 namespace sg {
 
+// History of one contact point, carried from step to step by (pass, node).
 struct TangentSpring {
   std::int32_t node;
   std::uint8_t pass;
-  geom::Vec2 xi;  // [m] elastic tangential displacement
+  geom::Vec2 xi;            // [m] elastic tangential displacement
+  geom::Vec2 ft{0, 0};      // [N/m] spring (or sliding) tangential force, last step
+  geom::Vec2 fd{0, 0};      // [N/m] dashpot force (normal + tangential), last step
+  double et = 0;            // [J/m] energy in the tangential spring, last step
 };
 
 // Velocities are leapfrog half-step velocities v_{n-1/2}: exactly the motion
@@ -37,6 +41,11 @@ struct BodyMotion {
   }
 };
 
+// Dissipation is measured as the work of the dashpot and sliding forces
+// with the trapezoidal rule over each step, W = 1/2 (F_{n-1} + F_n) . dx,
+// which is the work that leapfrog actually does on the bodies (its kinetic
+// energy 1/2 m v_{n-1/2} . v_{n+1/2} changes by exactly that). Counting
+// c v^2 dt instead overstates dissipation in fast contact modes.
 struct ContactEnergy {
   double normal = 0;       // [J/m] stored in normal springs now
   double tangential = 0;   // [J/m] stored in tangential springs now

@@ -6,25 +6,22 @@ namespace sg {
 using geom::Vec2;
 namespace {
 
-// Is world point p inside body b? Fills the closest boundary point (world)
-// and the outward normal of b there (world).
-bool inside_body(const BodyGeom& b, const Vec2& p, double& depth, Vec2& closest, Vec2& out_n,
-                 double& grad) {
+// Signed depth of world point p in body b (> 0 inside), the outward unit
+// direction of -grad(depth) and |grad(depth)|. False when p is too far out.
+bool signed_in_body(const BodyGeom& b, const Vec2& p, double& depth, Vec2& out_n, double& grad) {
   grad = 1;
   if (b.disk) {
     const Vec2 d = p - b.x;
     const double r = d.norm();
-    if (r >= b.radius || r <= 1e-300) return false;
+    if (r <= 1e-300) return false;
     depth = b.radius - r;
     out_n = d / r;
-    closest = b.x + b.radius * out_n;
     return true;
   }
   ShapeHit hit;
-  if (!b.query->inside(b.to_body(p), hit)) return false;
+  if (!b.query->signed_depth(b.to_body(p), hit)) return false;
   depth = hit.depth;
   out_n = b.to_world_dir(hit.normal);
-  closest = p + depth * out_n;
   grad = hit.grad;
   return true;
 }
@@ -39,8 +36,9 @@ struct RawHit {
 
 // Points of one pass from its hits (sorted by node), see the header for the
 // potential. weight: 1/2 per pass for two-pass pairs, 1 for walls.
+template <class DepthFn>
 void emit(const BodyGeom& from, const std::vector<RawHit>& hits, std::uint8_t pass, double sign,
-          double weight, std::vector<ContactPoint>& out) {
+          double weight, const DepthFn& depth_of, std::vector<ContactPoint>& out) {
   const int m = static_cast<int>(hits.size()), n = from.n_nodes;
   if (m == 0) return;
   const std::size_t first = out.size();
@@ -76,7 +74,12 @@ void emit(const BodyGeom& from, const std::vector<RawHit>& hits, std::uint8_t pa
       if (m > 1 && hits[nh].k == nb) continue;
       const Vec2& pb = from.nodes[nb];
       const double Lb = (pb - p).norm() * weight;
-      const double sb = std::min(0.0, -(pb - h.q).dot(h.n));  // depth of the neighbour (< 0)
+      // The neighbour's own signed depth (< 0: outside), so that U is a
+      // function of each node's position alone and the forces are its gradient.
+      double sb = 0, gb = 1;
+      Vec2 nbn(0, 0);
+      if (!depth_of(pb, sb, nbn, gb)) continue;  // farther than the reach: no share
+      sb = std::min(sb, 0.0);
       const double den = sa - sb;
       out[first + i].area += Lb * sa * sa * (2 * sa - 3 * sb) / (6 * den * den);
       out[first + i].energy += Lb * sa * sa * sa / (6 * den);
@@ -84,8 +87,8 @@ void emit(const BodyGeom& from, const std::vector<RawHit>& hits, std::uint8_t pa
       c.node = nb;
       c.pass = pass;
       c.point = pb;
-      c.normal = sign * h.n;
-      c.area = Lb * sa * sa * sa / (6 * den * den);
+      c.normal = sign * nbn;
+      c.area = Lb * sa * sa * sa / (6 * den * den) * gb;
       outside.push_back(c);
     }
   }
@@ -108,9 +111,15 @@ void node_pass(const BodyGeom& from, const BodyGeom& into, std::uint8_t pass, do
       continue;
     RawHit h;
     h.k = k;
-    if (inside_body(into, p, h.depth, h.q, h.n, h.grad)) hits.push_back(h);
+    if (signed_in_body(into, p, h.depth, h.n, h.grad) && h.depth > 0) {
+      h.q = p + h.depth * h.n;
+      hits.push_back(h);
+    }
   }
-  emit(from, hits, pass, sign, 0.5, out);
+  auto depth_of = [&into](const Vec2& q, double& d, Vec2& n, double& g) {
+    return signed_in_body(into, q, d, n, g);
+  };
+  emit(from, hits, pass, sign, 0.5, depth_of, out);
 }
 
 bool disk_disk(const BodyGeom& a, const BodyGeom& b, double len, ContactPoint& c) {
@@ -171,7 +180,13 @@ void collide_wall(const BodyGeom& a, const WallGeom& w, const NarrowPhaseSetting
     ContactPoint c;
     if (test(a.nodes[k], 0.0, c)) hits.push_back({k, c.depth, a.nodes[k] + c.depth * w.normal, w.normal});
   }
-  emit(a, hits, 0, +1.0, 1.0, out);  // the wall's solid side is behind it: outward = normal
+  auto depth_of = [&w](const Vec2& q, double& d, Vec2& n, double& g) {
+    d = -(q - w.a).dot(w.normal);  // the wall's solid side is behind it
+    n = w.normal;
+    g = 1;
+    return true;
+  };
+  emit(a, hits, 0, +1.0, 1.0, depth_of, out);
 }
 
 }  // namespace sg

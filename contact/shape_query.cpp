@@ -19,7 +19,11 @@ ShapeQuery::ShapeQuery(const geom::Contour& outline, double reach, double smooth
     hi = hi.cwiseMax(v_[i]);
   }
   for (int i = 0; i < n; ++i) vert_n_[i] = (edge_n_[(i + n - 1) % n] + edge_n_[i]).normalized();
-  // Cells of about reach/2 keep each list short; at least 4 x 4, at most 64 x 64.
+  inner_lo_ = lo;
+  inner_hi_ = hi;
+  lo = lo.array() - reach_;
+  hi = hi.array() + reach_;
+  // Cells of about reach/2 keep each list short; at most 64 x 64.
   const Vec2 ext = hi - lo;
   cell_ = std::max({ext.x() / 64, ext.y() / 64, std::min(0.5 * reach_, std::max(ext.x(), ext.y()) / 4)});
   lo_ = lo;
@@ -43,8 +47,7 @@ ShapeQuery::ShapeQuery(const geom::Contour& outline, double reach, double smooth
   }
 }
 
-bool ShapeQuery::inside(const Vec2& p, ShapeHit& hit) const {
-  // Points outside the outline's box can't be inside.
+bool ShapeQuery::signed_depth(const Vec2& p, ShapeHit& hit) const {
   const double fx = (p.x() - lo_.x()) / cell_, fy = (p.y() - lo_.y()) / cell_;
   if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return false;
   const std::size_t c = static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx);
@@ -71,38 +74,45 @@ bool ShapeQuery::inside(const Vec2& p, ShapeHit& hit) const {
   const Vec2& sign_n = best_t <= 0.0   ? vert_n_[best_edge]
                        : best_t >= 1.0 ? vert_n_[(best_edge + 1) % n]
                                        : edge_n_[best_edge];
-  if ((p - q).dot(sign_n) >= 0) return false;
+  const double sigma = (p - q).dot(sign_n) < 0 ? 1.0 : -1.0;  // +1 inside
   const double dmin = std::sqrt(best);
-  if (smooth_ <= 0 || dmin <= 0) {
-    hit.depth = dmin;
-    hit.normal = dmin > 1e-300 ? Vec2((q - p) / dmin) : sign_n;
+  if (dmin <= 1e-300) {
+    hit.depth = 0;
+    hit.normal = sign_n;
     hit.grad = 1;
-    hit.closest = q;
     return true;
   }
-  // Smooth minimum over the listed edges, shifted by dmin for round-off.
-  double wsum = 0;
-  Vec2 g(0, 0);  // sum of w_i * unit vector from p to the edge (outward)
-  for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-    const int i = cell_edges_[k];
-    const Vec2& a2 = v_[i];
-    const Vec2 ab = v_[(i + 1) % n] - a2;
-    const double t = std::clamp((p - a2).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    const Vec2 qi = a2 + t * ab;
-    const double di = (qi - p).norm();
-    const double w = std::exp(-(di - dmin) / smooth_);
-    if (w < 1e-300 || di <= 1e-300) continue;
-    wsum += w;
-    g += w * (qi - p) / di;
+  const Vec2 u1 = (p - q) / dmin;  // grad of the nearest distance
+  Vec2 grad_d = u1;
+  double d = dmin;
+  if (smooth_ > 0) {
+    double S = 0;
+    Vec2 wu(0, 0);
+    for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+      const int i = cell_edges_[k];
+      const Vec2& e0 = v_[i];
+      const Vec2 ab = v_[(i + 1) % n] - e0;
+      const double t = std::clamp((p - e0).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      const Vec2 r = p - (e0 + t * ab);
+      const double di = r.norm();
+      const double w = std::exp(-(di - dmin) / smooth_);
+      if (w < 1e-300 || di <= 1e-300) continue;
+      S += w;
+      wu += w * r / di;
+    }
+    if (S > 0) {
+      wu /= S;
+      const double lnS = std::log(S), e = std::exp(-dmin / smooth_);
+      d = dmin - smooth_ * lnS * (1 - e);
+      grad_d = u1 + (wu - u1) * (1 - e) - lnS * e * u1;
+    }
   }
-  const double ds = dmin - smooth_ * std::log(wsum);
-  if (ds <= 0) return false;
-  g /= wsum;
-  hit.grad = g.norm();
-  hit.normal = g / hit.grad;
-  hit.depth = ds;
-  hit.closest = p + ds * hit.normal;
-  return true;
+  // -grad(signed depth) = -sigma grad_d: outward on both sides.
+  const Vec2 out = -sigma * grad_d;
+  hit.grad = out.norm();
+  hit.normal = hit.grad > 0 ? Vec2(out / hit.grad) : sign_n;
+  hit.depth = sigma * d;
+  return std::abs(hit.depth) <= reach_;
 }
 
 }  // namespace sg

@@ -1,22 +1,25 @@
 #pragma once
-// Signed distance queries against a rigid outline in its own body frame.
+// Signed depth queries against a rigid outline in its own body frame.
 //
-// A node-to-segment contact needs, for a node of another body, the closest
-// point of this outline and whether the node is inside. Both come from the
-// closest feature: an edge interior decides by the edge normal, a vertex by
-// its pseudo-normal (sum of the two adjacent edge normals), which is correct
-// for non-convex outlines too. A uniform grid in the body frame lists, per
-// cell, the edges that can lie within `reach` of a point of the cell, so a
-// query touches a handful of edges instead of all of them.
+// A node-to-segment contact needs, for a node of another body, how deep it
+// is inside this outline (or how far outside, for the neighbours of
+// penetrating nodes) and the direction that pushes it out. The sign comes
+// from the closest feature: an edge interior decides by the edge normal, a
+// vertex by its pseudo-normal (sum of the adjacent edge normals), which is
+// correct for non-convex outlines too. A uniform grid in the body frame, one
+// reach wider than the outline on every side, lists per cell the edges that
+// can lie within `reach` of a point of the cell, so a query touches a handful
+// of edges instead of all of them.
 //
-// The depth is a smooth minimum of the distances to the listed edges,
-// d_s = -eps ln sum exp(-d_i / eps), not the plain minimum: a node that
-// crosses the medial axis of a corner region (equally far from two faces)
-// would otherwise see its force turn by the corner angle within one step,
-// which an explicit integrator turns into an energy error per event. With
-// the smooth minimum the penalty potential 1/2 k L d_s^2 is C1 and its force
-// k L d_s grad(d_s) turns gradually; far from corners d_s equals the
-// distance to the nearest face to round-off. eps is set by the caller.
+// The depth is not the plain distance to the nearest edge: at the medial
+// axis of a corner region (equally far from two faces) that distance has a
+// kink, the force would turn by the corner angle within one step, and an
+// explicit integrator turns each such event into an energy error. The query
+// blends the edges with a smooth minimum of width eps,
+//   d_s = d_min - eps ln(S) (1 - exp(-d_min/eps)),  S = sum_i exp(-(d_i - d_min)/eps),
+// which is C1 across medial axes, exactly zero on the outline (so the signed
+// depth sigma * d_s is continuous from inside to outside), and equal to the
+// distance to the nearest face to round-off away from corners.
 #include "geometry/polygon.hpp"
 
 #include <cstdint>
@@ -25,22 +28,24 @@
 namespace sg {
 
 struct ShapeHit {
-  double depth = 0;             // [m] > 0: the point is inside, by this much
-  geom::Vec2 closest{0, 0};     // [m] p + depth * normal (body frame)
+  double depth = 0;             // [m] signed: > 0 inside, < 0 outside
   geom::Vec2 normal{0, 0};      // outward unit direction of -grad(depth)
-  double grad = 1;              // |grad(depth)| <= 1 (< 1 only near a medial axis)
+  double grad = 1;              // |grad(depth)|, 1 away from corners
 };
 
 class ShapeQuery {
  public:
   ShapeQuery() = default;
   // outline: counter-clockwise, body frame. reach [m]: deepest penetration
-  // that is still found (deeper points count as outside: the run's
-  // penetration monitor stops long before that).
-  // smooth [m]: width eps of the smooth minimum (0: plain minimum).
+  // and farthest outside distance that are still resolved. smooth [m]: eps.
   ShapeQuery(const geom::Contour& outline, double reach, double smooth = 0);
-  // True and fills hit when p (body frame) is inside by 0 < depth <= reach.
-  bool inside(const geom::Vec2& p, ShapeHit& hit) const;
+  // Signed depth of p (body frame); false if p is farther than reach from
+  // the outline (then nothing is filled).
+  bool signed_depth(const geom::Vec2& p, ShapeHit& hit) const;
+  // True when p is inside by depth > 0.
+  bool inside(const geom::Vec2& p, ShapeHit& hit) const {
+    return signed_depth(p, hit) && hit.depth > 0;
+  }
   double reach() const { return reach_; }
 
  private:
@@ -49,6 +54,7 @@ class ShapeQuery {
   std::vector<geom::Vec2> vert_n_;    // pseudo-normal at vertex i
   std::vector<std::int32_t> cell_start_, cell_edges_;
   geom::Vec2 lo_{0, 0};
+  geom::Vec2 inner_lo_{0, 0}, inner_hi_{0, 0};  // the outline's own box
   double cell_ = 1, reach_ = 0, smooth_ = 0;
   int nx_ = 0, ny_ = 0;
 };

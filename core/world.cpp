@@ -282,10 +282,7 @@ void World::contact_forces() {
   for (Wall& w : walls_) w.force = Vec2(0, 0);
   ContactEnergy e;
   for (PairState& p : pairs_) {
-    if (p.points.empty()) {
-      p.springs.clear();
-      continue;
-    }
+    if (p.points.empty() && p.springs.empty()) continue;
     const int a = p.id.a;
     const bool wall = p.id.b < 0;
     const int b = wall ? -(p.id.b + 1) : p.id.b;

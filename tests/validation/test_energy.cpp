@@ -44,12 +44,7 @@ World shaking_box(std::uint64_t seed) {
   return w;
 }
 
-// Issue 2 acceptance, NOT MET YET: the drift is about 30% over 1e5 steps at
-// the default step (see the issue note and docs/design.md, "Known gaps").
-// Kept disabled, with its real 0.1% bound, until the node-to-segment forces
-// are made conservative under rotation; run it with
-//   validation_tests --gtest_also_run_disabled_tests --gtest_filter='*Drift*'
-TEST(EnergyConservation, DISABLED_UndampedFrictionlessBoxDriftsLessThanPointOnePercent) {
+TEST(EnergyConservation, UndampedFrictionlessBoxDriftsLessThanPointOnePercent) {
   World w = shaking_box(7);
   w.step();
   const double e0 = w.energy().total();
