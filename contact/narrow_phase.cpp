@@ -35,7 +35,7 @@ struct RawHit {
 };
 
 // Points of one pass from its hits (sorted by node), see the header for the
-// potential. weight: 1/2 per pass for two-pass pairs, 1 for walls.
+// potential. weight: scales the penalty of this pass (1: DESIGN.md).
 template <class DepthFn>
 void emit(const BodyGeom& from, const std::vector<RawHit>& hits, std::uint8_t pass, double sign,
           double weight, const DepthFn& depth_of, std::vector<ContactPoint>& out) {
@@ -119,7 +119,7 @@ void node_pass(const BodyGeom& from, const BodyGeom& into, std::uint8_t pass, do
   auto depth_of = [&into](const Vec2& q, double& d, Vec2& n, double& g) {
     return signed_in_body(into, q, d, n, g);
   };
-  emit(from, hits, pass, sign, 0.5, depth_of, out);
+  emit(from, hits, pass, sign, 1.0, depth_of, out);
 }
 
 bool disk_disk(const BodyGeom& a, const BodyGeom& b, double len, ContactPoint& c) {

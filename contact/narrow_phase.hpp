@@ -3,10 +3,14 @@
 // analytic fast paths for disks.
 //
 // Polygon-polygon (and polygon-disk) contacts use both passes: A's contour
-// nodes against B's outline, then B's nodes against A's. Each pass carries
-// half of the node's tributary length, so a flat-on-flat contact has the
-// stiffness k_n per unit contact length that a single pass would give, while
-// the result does not depend on which body is called A. Every node that is
+// nodes against B's outline, then B's nodes against A's, each with the full
+// penalty of DESIGN.md section 2 (force on a node = k_n * gap * tributary
+// length), so the result does not depend on which body is called A. A corner
+// pressed into a face is seen almost only by the corner's pass; a flat face
+// on a flat face is seen by both, so its stiffness is 2 k_n per unit contact
+// length (a grain on a wall, one pass, has k_n). Halving each pass would
+// make flat-flat contacts k_n but halve corner contacts, whose penetration
+// then exceeds 1% of d under seed-001 loads. Every node that is
 // inside the other body makes its own point: several contact points between
 // one pair (non-convex grains, corner in a notch) come out naturally.
 //

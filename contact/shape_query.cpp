@@ -52,7 +52,7 @@ bool ShapeQuery::signed_depth(const Vec2& p, ShapeHit& hit) const {
   if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return false;
   const std::size_t c = static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx);
   const int n = static_cast<int>(v_.size());
-  double best = reach_ * reach_;
+  double best = reach_ * reach_, second = INFINITY;
   int best_edge = -1;
   double best_t = 0;
   for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
@@ -62,9 +62,12 @@ bool ShapeQuery::signed_depth(const Vec2& p, ShapeHit& hit) const {
     const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
     const double d2 = (a + t * ab - p).squaredNorm();
     if (d2 < best) {
+      second = best_edge >= 0 ? best : second;
       best = d2;
       best_edge = i;
       best_t = t;
+    } else if (d2 < second) {
+      second = d2;
     }
   }
   if (best_edge < 0) return false;
@@ -85,7 +88,9 @@ bool ShapeQuery::signed_depth(const Vec2& p, ShapeHit& hit) const {
   const Vec2 u1 = (p - q) / dmin;  // grad of the nearest distance
   Vec2 grad_d = u1;
   double d = dmin;
-  if (smooth_ > 0) {
+  // The blend changes d by less than eps exp(-(d_2 - d_min)/eps): skip it
+  // when the second-nearest edge is 30 eps farther (a relative 1e-13).
+  if (smooth_ > 0 && std::sqrt(second) - dmin < 30 * smooth_) {
     double S = 0;
     Vec2 wu(0, 0);
     for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {

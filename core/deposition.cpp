@@ -30,14 +30,14 @@ std::vector<std::string> default_shape_files() {
 }
 
 namespace {
-ContactParams read_contact(ConfigTable t, const ContactParams& def) {
+// Reads kn, kt, mu, damping_ratio of one table (the caller finishes it).
+ContactParams read_contact(ConfigTable& t, const ContactParams& def) {
   ContactParams p;
   p.kn = t.number("kn", def.kn, Range::positive);
   p.kt = t.number("kt", def.kt, Range::non_negative);
   p.mu = t.number("mu", def.mu, Range::non_negative);
   p.damping_ratio = t.number("damping_ratio", def.damping_ratio, Range::non_negative);
   if (p.damping_ratio >= 1) t.fail("damping_ratio", "must be < 1 (underdamped contacts), got " + std::to_string(p.damping_ratio));
-  t.finish();
   return p;
 }
 }  // namespace
@@ -81,20 +81,14 @@ DepositionConfig read_deposition_config(const std::string& path) {
     ConfigTable t = root.table("contact");
     c.node_spacing = t.number("node_spacing", c.node_spacing, Range::positive);
     c.disk_contact_length = t.number("disk_contact_length", c.disk_contact_length, Range::non_negative);
-    ContactParams wall_def = c.wall;
+    c.grain = read_contact(t, c.grain);
+    // The wall defaults follow the grain values, except friction (seed 001: 0.01).
+    ContactParams wall_def = c.grain;
+    wall_def.mu = c.wall.mu;
     ConfigTable wt = t.table("wall");
-    // Grain keys read first so the wall defaults follow them (mu excepted).
-    ConfigTable gt = t;
-    c.grain.kn = gt.number("kn", c.grain.kn, Range::positive);
-    c.grain.kt = gt.number("kt", c.grain.kt, Range::non_negative);
-    c.grain.mu = gt.number("mu", c.grain.mu, Range::non_negative);
-    c.grain.damping_ratio = gt.number("damping_ratio", c.grain.damping_ratio, Range::non_negative);
-    if (c.grain.damping_ratio >= 1) gt.fail("damping_ratio", "must be < 1 (underdamped contacts)");
-    wall_def.kn = c.grain.kn;
-    wall_def.kt = c.grain.kt;
-    wall_def.damping_ratio = c.grain.damping_ratio;
     c.wall = read_contact(wt, wall_def);
-    gt.finish();
+    wt.finish();
+    t.finish();
   }
   c.gravity = [&] { ConfigTable t = root.table("gravity"); double g = t.number("g", c.gravity, Range::non_negative); t.finish(); return g; }();
   {

@@ -33,21 +33,17 @@ template <> hid_t h5type<std::int64_t>() { return H5T_NATIVE_INT64; }
 template <> hid_t h5type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
 
 // No object timestamps: the same state must give byte-identical files.
+hid_t untimed(hid_t plist_class) {
+  hid_t q = H5Pcreate(plist_class);
+  H5Pset_obj_track_times(q, false);
+  return q;
+}
 hid_t dataset_plist() {
-  static hid_t p = [] {
-    hid_t q = H5Pcreate(H5P_DATASET_CREATE);
-    H5Pset_obj_track_times(q, false);
-    return q;
-  }();
+  static hid_t p = untimed(H5P_DATASET_CREATE);
   return p;
 }
-
 hid_t group_plist() {
-  static hid_t p = [] {
-    hid_t q = H5Pcreate(H5P_GROUP_CREATE);
-    H5Pset_obj_track_times(q, false);
-    return q;
-  }();
+  static hid_t p = untimed(H5P_GROUP_CREATE);
   return p;
 }
 

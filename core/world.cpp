@@ -43,7 +43,10 @@ int World::add_polygon_shape(const std::string& name, const geom::Contour& outli
   // 2A/P is the inradius of any tangential polygon and a fair size scale for
   // the others: it bounds how deep a penetration can still be resolved.
   const double inner = 2 * s.area / s.perimeter;
-  s.query = ShapeQuery(s.outline, settings_.reach_fraction * inner,
+  // The reach must also cover the outside neighbours of penetrating nodes
+  // (one node spacing away), or their energy share would switch off.
+  const double reach = std::max(settings_.reach_fraction * inner, 2 * settings_.node_spacing);
+  s.query = ShapeQuery(s.outline, reach,
                        settings_.smooth_fraction * settings_.node_spacing);
   shapes_.push_back(std::move(s));
   return static_cast<int>(shapes_.size() - 1);
@@ -119,8 +122,9 @@ void World::initialise() {
 
 // The highest frequency a body can reach is bounded by its total contact
 // stiffness acting at its largest lever arm: omega^2 <= 2 K (1/m + r_b^2/I),
-// with K = k_max * (contour length that can touch: the whole perimeter for a
-// polygon, six neighbours for a disk) and the factor 2 for the relative motion
+// with K = k_max * (contour length that can touch: twice the perimeter for a
+// polygon, whose contacts are seen by both passes; six neighbours for a
+// disk) and the factor 2 for the relative motion
 // of two equal bodies. Dashpots lower the critical step of the explicit
 // scheme to 2/omega (sqrt(1 + zeta^2) - zeta). The bound is rigorous for the
 // linear penalty model, so the safety factor only covers nonlinearity.
@@ -135,7 +139,9 @@ double World::compute_stable_dt() const {
       k = std::max({k, p.kn, p.kt});
       zeta = std::max(zeta, p.damping_ratio);
     }
-    const double len = s.disk_radius > 0 ? 6 * settings_.disk_contact_length : s.perimeter;
+    // Polygons: both passes press on the same stretch of contour (own nodes
+    // in the neighbour, the neighbour's nodes in this body): 2 x perimeter.
+    const double len = s.disk_radius > 0 ? 6 * settings_.disk_contact_length : 2 * s.perimeter;
     const double r = s.bound_radius;
     const double w2 = 2 * k * len * (1 / bodies_.mass[i] + r * r / bodies_.inertia[i]);
     if (w2 <= 0) continue;

@@ -97,7 +97,7 @@ struct WorldSettings {
   double verlet_margin = 0;        // [m] broad-phase margin; 0: 0.15 of the smallest bound radius
   double disk_contact_length = 0;  // [m] stiffness length of analytic disk contacts; 0: node spacing
   double node_spacing = 0.0025;    // [m] contact node spacing on outlines
-  double reach_fraction = 0.5;     // [-] deepest detected penetration / inscribed size
+  double reach_fraction = 0.25;    // [-] deepest resolved penetration / (2 area / perimeter)
   double smooth_fraction = 0.05;   // [-] smooth-minimum width / node spacing (shape_query.hpp)
 };
 
