@@ -172,8 +172,9 @@ World build_deposition(const DepositionConfig& c) {
   w.set_contact(grain_mat, wall_mat, c.wall);
   w.set_contact(wall_mat, wall_mat, c.wall);
   std::vector<int> shapes;
-  for (const std::string& f : c.shapes.empty() ? default_shape_files() : c.shapes)
-    shapes.push_back(w.add_polygon_shape(fs::path(f).stem().string(), scaled_outline(f, c.diameter)));
+  if (c.disk_fraction < 1)  // all disks: no outlines needed
+    for (const std::string& f : c.shapes.empty() ? default_shape_files() : c.shapes)
+      shapes.push_back(w.add_polygon_shape(fs::path(f).stem().string(), scaled_outline(f, c.diameter)));
   const int disk = w.add_disk_shape(0.5 * c.diameter);
   double r_c = 0.5 * c.diameter;
   for (int s : shapes) r_c = std::max(r_c, w.shapes()[s].bound_radius);

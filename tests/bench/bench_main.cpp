@@ -1,6 +1,7 @@
 // softgrain benchmarks: one entry point, a table on stdout and a CSV file.
-//   softgrain_bench [OUT.csv] [--steps N]
-// 1. 400 angular grains, seed-001 parameters, deposition steps per second.
+//   softgrain_bench [OUT.csv] [--steps N]   (N: disk steps, default 50 000)
+// 1. 400 angular grains, seed-001 parameters: the whole deposition, from the
+//    grid to the equilibrium criterion (free fall and dense packing alike).
 // 2. 2000 rigid disks, the system of shared/bench (LAMMPS peer input), with
 //    LAMMPS run on the same machine in the same benchmark when `lmp` exists.
 // Numbers are measurements of this machine: compare ratios, not seconds.
@@ -26,14 +27,12 @@ double run_steps(sg::World& w, int steps) {
 
 struct Row { std::string name; int bodies; int steps; double seconds; std::string note; };
 
-Row angular_400(int steps) {
-  sg::DepositionConfig c;
-  c.count = 400;
-  c.box_width = 1.0;
-  c.box_height = 2.0;
-  sg::World w = sg::build_deposition(c);
-  const double s = run_steps(w, steps);
-  return {"deposition_400_angular", 400, steps, s, "seed-001 parameters, dt " + std::to_string(w.dt())};
+Row angular_400() {
+  sg::DepositionConfig c = sg::read_deposition_config(SOFTGRAIN_SOURCE_DIR "/data/examples/deposit_400_seed001.toml");
+  const sg::DepositionResult r = sg::run_deposition(c, {"/tmp/softgrain_bench_400", true, false});
+  return {"deposition_400_angular", 400, static_cast<int>(r.steps), r.wall_seconds,
+          std::string("to equilibrium (") + (r.equilibrium ? "reached" : "NOT reached") + "), " +
+              std::to_string(r.time) + " s simulated"};
 }
 
 Row disks_2000(int steps) {
@@ -66,13 +65,13 @@ Row lammps_2000(int steps) {
 
 int main(int argc, char** argv) {
   std::string out = "bench.csv";
-  int steps = 5000;
+  int steps = 50000;  // the LAMMPS peer input runs 50 000 steps
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--steps" && i + 1 < argc) steps = std::atoi(argv[++i]);
     else out = a;
   }
-  std::vector<Row> rows{angular_400(steps), disks_2000(steps), lammps_2000(steps)};
+  std::vector<Row> rows{angular_400(), disks_2000(steps), lammps_2000(steps)};
   std::printf("%-26s %7s %7s %10s %14s  %s\n", "benchmark", "bodies", "steps", "seconds", "steps/s", "note");
   std::ofstream csv(out);
   csv << "benchmark,bodies,steps,seconds,steps_per_second,body_steps_per_second,note\n";
