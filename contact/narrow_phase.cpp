@@ -26,6 +26,17 @@ bool signed_in_body(const BodyGeom& b, const Vec2& p, double& depth, Vec2& out_n
   return true;
 }
 
+// As signed_in_body, for the common question "is p inside, and how deep".
+bool inside_body(const BodyGeom& b, const Vec2& p, double& depth, Vec2& out_n, double& grad) {
+  if (b.disk) return signed_in_body(b, p, depth, out_n, grad) && depth > 0;
+  ShapeHit hit;
+  if (!b.query->inside(b.to_body(p), hit)) return false;
+  depth = hit.depth;
+  out_n = b.to_world_dir(hit.normal);
+  grad = hit.grad;
+  return true;
+}
+
 struct RawHit {
   int k;          // node index on the penetrating body
   double depth;   // [m]
@@ -111,7 +122,7 @@ void node_pass(const BodyGeom& from, const BodyGeom& into, std::uint8_t pass, do
       continue;
     RawHit h;
     h.k = k;
-    if (signed_in_body(into, p, h.depth, h.n, h.grad) && h.depth > 0) {
+    if (inside_body(into, p, h.depth, h.n, h.grad)) {
       h.q = p + h.depth * h.n;
       hits.push_back(h);
     }

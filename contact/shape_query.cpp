@@ -40,11 +40,32 @@ ShapeQuery::ShapeQuery(const geom::Contour& outline, double reach, double smooth
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) lists[static_cast<std::size_t>(y) * nx_ + x].push_back(i);
   }
+  // A cell no edge's box touches is wholly inside or wholly outside: its
+  // centre decides.
+  cell_outside_.assign(lists.size(), 0);
+  for (int y = 0; y < ny_; ++y)
+    for (int x = 0; x < nx_; ++x) {
+      const Vec2 clo = lo_ + cell_ * Vec2(x, y), chi = clo + Vec2(cell_, cell_);
+      bool touched = false;
+      for (int i = 0; i < n && !touched; ++i) {
+        const Vec2 a = v_[i], b = v_[(i + 1) % n];
+        const Vec2 elo = a.cwiseMin(b), ehi = a.cwiseMax(b);
+        touched = elo.x() <= chi.x() && ehi.x() >= clo.x() && elo.y() <= chi.y() && ehi.y() >= clo.y();
+      }
+      if (!touched && !geom::contains(v_, 0.5 * (clo + chi))) cell_outside_[static_cast<std::size_t>(y) * nx_ + x] = 1;
+    }
   cell_start_.assign(lists.size() + 1, 0);
   for (std::size_t c = 0; c < lists.size(); ++c) {
     cell_start_[c + 1] = cell_start_[c] + static_cast<std::int32_t>(lists[c].size());
     cell_edges_.insert(cell_edges_.end(), lists[c].begin(), lists[c].end());
   }
+}
+
+bool ShapeQuery::inside(const Vec2& p, ShapeHit& hit) const {
+  const double fx = (p.x() - lo_.x()) / cell_, fy = (p.y() - lo_.y()) / cell_;
+  if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return false;
+  if (cell_outside_[static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx)]) return false;
+  return signed_depth(p, hit) && hit.depth > 0;
 }
 
 bool ShapeQuery::signed_depth(const Vec2& p, ShapeHit& hit) const {

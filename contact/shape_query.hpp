@@ -42,10 +42,9 @@ class ShapeQuery {
   // Signed depth of p (body frame); false if p is farther than reach from
   // the outline (then nothing is filled).
   bool signed_depth(const geom::Vec2& p, ShapeHit& hit) const;
-  // True when p is inside by depth > 0.
-  bool inside(const geom::Vec2& p, ShapeHit& hit) const {
-    return signed_depth(p, hit) && hit.depth > 0;
-  }
+  // True when p is inside by depth > 0. Cells that lie wholly outside the
+  // outline answer at once (most nodes tested by the narrow phase are there).
+  bool inside(const geom::Vec2& p, ShapeHit& hit) const;
   double reach() const { return reach_; }
 
  private:
@@ -53,6 +52,7 @@ class ShapeQuery {
   std::vector<geom::Vec2> edge_n_;    // outward unit normal of edge i -> i+1
   std::vector<geom::Vec2> vert_n_;    // pseudo-normal at vertex i
   std::vector<std::int32_t> cell_start_, cell_edges_;
+  std::vector<std::uint8_t> cell_outside_;  // 1: the cell holds no point of the polygon
   geom::Vec2 lo_{0, 0};
   geom::Vec2 inner_lo_{0, 0}, inner_hi_{0, 0};  // the outline's own box
   double cell_ = 1, reach_ = 0, smooth_ = 0;
