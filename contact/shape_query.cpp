@@ -64,18 +64,30 @@ ShapeQuery::ShapeQuery(const geom::Contour& outline, double reach, double smooth
 bool ShapeQuery::inside(const Vec2& p, ShapeHit& hit) const {
   const double fx = (p.x() - lo_.x()) / cell_, fy = (p.y() - lo_.y()) / cell_;
   if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return false;
-  if (cell_outside_[static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx)]) return false;
-  return signed_depth(p, hit) && hit.depth > 0;
+  const std::size_t c = static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx);
+  if (cell_outside_[c]) return false;
+  Nearest m;
+  if (!nearest(p, c, m) || m.sigma < 0) return false;  // outside: no blending needed
+  finish(p, c, m, hit);
+  return hit.depth > 0;
 }
 
 bool ShapeQuery::signed_depth(const Vec2& p, ShapeHit& hit) const {
   const double fx = (p.x() - lo_.x()) / cell_, fy = (p.y() - lo_.y()) / cell_;
   if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return false;
   const std::size_t c = static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx);
+  Nearest m;
+  if (!nearest(p, c, m)) return false;
+  finish(p, c, m, hit);
+  return std::abs(hit.depth) <= reach_;
+}
+
+// Nearest listed edge within the reach, the side of p by the closest
+// feature, and the distance to the second-nearest edge.
+bool ShapeQuery::nearest(const Vec2& p, std::size_t c, Nearest& m) const {
   const int n = static_cast<int>(v_.size());
-  double best = reach_ * reach_, second = INFINITY;
+  double best = reach_ * reach_, second = INFINITY, best_t = 0;
   int best_edge = -1;
-  double best_t = 0;
   for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
     const int i = cell_edges_[k];
     const Vec2& a = v_[i];
@@ -93,25 +105,32 @@ bool ShapeQuery::signed_depth(const Vec2& p, ShapeHit& hit) const {
   }
   if (best_edge < 0) return false;
   const Vec2& a = v_[best_edge];
-  const Vec2 q = a + best_t * (v_[(best_edge + 1) % n] - a);
-  // Sign from the closest feature: a vertex uses its pseudo-normal.
-  const Vec2& sign_n = best_t <= 0.0   ? vert_n_[best_edge]
-                       : best_t >= 1.0 ? vert_n_[(best_edge + 1) % n]
-                                       : edge_n_[best_edge];
-  const double sigma = (p - q).dot(sign_n) < 0 ? 1.0 : -1.0;  // +1 inside
-  const double dmin = std::sqrt(best);
+  m.q = a + best_t * (v_[(best_edge + 1) % n] - a);
+  m.feature_n = best_t <= 0.0   ? vert_n_[best_edge]
+                : best_t >= 1.0 ? vert_n_[(best_edge + 1) % n]
+                                : edge_n_[best_edge];
+  m.sigma = (p - m.q).dot(m.feature_n) < 0 ? 1.0 : -1.0;  // +1 inside
+  m.dmin = std::sqrt(best);
+  m.second = std::sqrt(second);
+  return true;
+}
+
+// Blended depth and its gradient from the nearest edge (see the header).
+void ShapeQuery::finish(const Vec2& p, std::size_t c, const Nearest& m, ShapeHit& hit) const {
+  const double dmin = m.dmin;
   if (dmin <= 1e-300) {
     hit.depth = 0;
-    hit.normal = sign_n;
+    hit.normal = m.feature_n;
     hit.grad = 1;
-    return true;
+    return;
   }
-  const Vec2 u1 = (p - q) / dmin;  // grad of the nearest distance
+  const int n = static_cast<int>(v_.size());
+  const Vec2 u1 = (p - m.q) / dmin;  // grad of the nearest distance
   Vec2 grad_d = u1;
   double d = dmin;
   // The blend changes d by less than eps exp(-(d_2 - d_min)/eps): skip it
   // when the second-nearest edge is 30 eps farther (a relative 1e-13).
-  if (smooth_ > 0 && std::sqrt(second) - dmin < 30 * smooth_) {
+  if (smooth_ > 0 && m.second - dmin < 30 * smooth_) {
     double S = 0;
     Vec2 wu(0, 0);
     for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
@@ -133,12 +152,17 @@ bool ShapeQuery::signed_depth(const Vec2& p, ShapeHit& hit) const {
       grad_d = u1 + (wu - u1) * (1 - e) - lnS * e * u1;
     }
   }
+  if (d <= 0) {  // within ~eps of a vertex with several near edges: on the outline
+    hit.depth = 0;
+    hit.normal = m.feature_n;
+    hit.grad = 0;
+    return;
+  }
   // -grad(signed depth) = -sigma grad_d: outward on both sides.
-  const Vec2 out = -sigma * grad_d;
+  const Vec2 out = -m.sigma * grad_d;
   hit.grad = out.norm();
-  hit.normal = hit.grad > 0 ? Vec2(out / hit.grad) : sign_n;
-  hit.depth = sigma * d;
-  return std::abs(hit.depth) <= reach_;
+  hit.normal = hit.grad > 0 ? Vec2(out / hit.grad) : m.feature_n;
+  hit.depth = m.sigma * d;
 }
 
 }  // namespace sg

@@ -15,11 +15,17 @@
 // axis of a corner region (equally far from two faces) that distance has a
 // kink, the force would turn by the corner angle within one step, and an
 // explicit integrator turns each such event into an energy error. The query
-// blends the edges with a smooth minimum of width eps,
+// blends the edges within reach of the point with a smooth minimum of width
+// eps,
 //   d_s = d_min - eps ln(S) (1 - exp(-d_min/eps)),  S = sum_i exp(-(d_i - d_min)/eps),
-// which is C1 across medial axes, exactly zero on the outline (so the signed
-// depth sigma * d_s is continuous from inside to outside), and equal to the
-// distance to the nearest face to round-off away from corners.
+// which is the smooth minimum d_min - eps ln S (C-infinity) plus a part that
+// carries the kink of d_min damped by exp(-d_min/eps), zero on the outline
+// (so the signed depth sigma * d_s is continuous from inside to outside) and
+// equal to the distance to the nearest face away from corners. The side
+// sigma always comes from the closest feature: within about eps of a vertex
+// where three or more edges are nearly equidistant, the formula can dip
+// below zero; the depth is then 0 (on the outline, not in contact), so a
+// blended value never moves a point to the other side.
 #include "geometry/polygon.hpp"
 
 #include <cstdint>
@@ -48,6 +54,13 @@ class ShapeQuery {
   double reach() const { return reach_; }
 
  private:
+  struct Nearest {  // the nearest edge of a point and its side
+    geom::Vec2 q{0, 0}, feature_n{0, 0};
+    double dmin = 0, second = 0, sigma = 1;
+  };
+  bool nearest(const geom::Vec2& p, std::size_t cell, Nearest& m) const;
+  void finish(const geom::Vec2& p, std::size_t cell, const Nearest& m, ShapeHit& hit) const;
+
   geom::Contour v_;                   // vertices
   std::vector<geom::Vec2> edge_n_;    // outward unit normal of edge i -> i+1
   std::vector<geom::Vec2> vert_n_;    // pseudo-normal at vertex i

@@ -59,6 +59,35 @@ TEST(ShapeQuery, SmoothDepthIsContinuousAcrossMedialAxisAndOutline) {
   EXPECT_NEAR(a.depth, 0.3, 0.01 * std::exp(-20.0) * 1.01);
 }
 
+TEST(ShapeQuery, BlendNeverMovesAPointToTheOtherSide) {
+  // A corner rounded by many short edges: near it several edges are within
+  // eps, where the blended depth formula dips below zero.
+  geom::Contour c{{0, 0}, {0.998, 0}};
+  for (int k = 1; k < 8; ++k) {
+    const double t = -3.14159265358979 / 2 + k * (3.14159265358979 / 2) / 8;
+    c.emplace_back(0.998 + 0.002 * std::cos(t), 0.002 + 0.002 * std::sin(t));
+  }
+  c.emplace_back(1.0, 0.002);
+  c.emplace_back(1.0, 1.0);
+  c.emplace_back(0.0, 1.0);
+  const ShapeQuery q(c, 0.1, 0.01);
+  std::mt19937_64 rng(5);
+  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  int checked = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Vec2 p(0.98 + 0.04 * u(), -0.02 + 0.04 * u());
+    ShapeHit h;
+    const bool in = geom::contains(c, p);
+    if (q.signed_depth(p, h)) {
+      if (in) EXPECT_GE(h.depth, 0) << p.transpose();
+      else EXPECT_LE(h.depth, 0) << p.transpose();
+      ++checked;
+    }
+    if (!in) EXPECT_FALSE(q.inside(p, h)) << p.transpose();
+  }
+  EXPECT_GT(checked, 10000);
+}
+
 TEST(ShapeQuery, DepthGradientMatchesFiniteDifferences) {
   const ShapeQuery q(L, 0.5, 0.02);
   std::mt19937_64 rng(3);
