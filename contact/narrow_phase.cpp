@@ -62,7 +62,8 @@ void emit(const BodyGeom& from, const std::vector<RawHit>& hits, std::uint8_t pa
     c.normal = sign * h.n;
     out.push_back(c);
   }
-  std::vector<ContactPoint> outside;
+  thread_local std::vector<ContactPoint> outside;  // no allocation per call in the step
+  outside.clear();
   for (int i = 0; i < m; ++i) {
     const RawHit& h = hits[i];
     const Vec2& p = from.nodes[h.k];
