@@ -158,7 +158,6 @@ class World {
   bool needs_rebuild() const;
   BodyGeom geom_of(int i) const;
   double compute_stable_dt() const;
-  double potential_energy() const;
 
   WorldSettings settings_;
   std::vector<Material> materials_;
