@@ -219,14 +219,17 @@ struct Monitor {
   double ke_ratio = 0, ufr = 0;
 };
 
-Monitor equilibrium_measures(const World& w, double d) {
-  const Bodies& b = w.bodies();
+// Energy scale of the kinetic criterion: total m g d [J/m] (constant).
+double kinetic_scale(const World& w, double d) {
   double m = 0;
-  for (double mi : b.mass) m += mi;
-  const double n = static_cast<double>(b.size());
-  const double g = w.settings().gravity.norm();
+  for (double mi : w.bodies().mass) m += mi;
+  return m * w.settings().gravity.norm() * d;
+}
+
+// kinetic ratio = (KE / N) / (mean m g d) = KE / (total m g d).
+Monitor equilibrium_measures(const World& w, double scale) {
   Monitor mo;
-  mo.ke_ratio = g > 0 ? (w.energy().kinetic / n) / ((m / n) * g * d) : 0;
+  mo.ke_ratio = scale > 0 ? w.energy().kinetic / scale : 0;
   mo.ufr = w.stats().unbalanced_ratio;
   return mo;
 }
@@ -310,18 +313,17 @@ DepositionResult run_deposition(const DepositionConfig& c, const RunOptions& o) 
   std::string series = timeseries_header();
   int snaps = 0;
   write_snapshot(w, dir.file("snapshots/" + snapshot_name(snaps++)));
-  const double g0 = 0;
-  double next_out = 0, next_check = c.min_time, next_snap = c.snapshot_interval, g_start = g0;
+  const double ke_scale = kinetic_scale(w, d);
+  double next_out = 0, next_check = c.min_time, next_snap = c.snapshot_interval, g_start = 0;
   double max_depth_run = 0, last_progress = -1;
   DepositionResult r;
   Monitor m;
-  bool first = true;
   while (w.time() < c.max_time) {
     w.step();
-    if (first) g_start = w.energy().gravity, first = false;
+    if (w.step_count() == 1) g_start = w.energy().gravity;  // energies refer to step 0
     check_blow_up(w, c, max_depth_run);
     StageTimer rec(w.profile(), Stage::record);
-    m = equilibrium_measures(w, d);
+    m = equilibrium_measures(w, ke_scale);
     if (w.time() >= next_out) {
       series += timeseries_row(w, m, d);
       next_out += c.output_interval;

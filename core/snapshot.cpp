@@ -60,11 +60,7 @@ void put_xy(hid_t loc, const char* name, const std::vector<Vec2>& v) {
   std::vector<double> flat;
   flat.reserve(2 * v.size());
   for (const Vec2& p : v) flat.push_back(p.x()), flat.push_back(p.y());
-  hsize_t dims[2] = {v.size(), 2};
-  Id space(H5Screate_simple(2, dims, nullptr), H5Sclose);
-  Id set(H5Dcreate2(loc, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, dataset_plist(), H5P_DEFAULT), H5Dclose);
-  if (set < 0) throw std::runtime_error(std::string("HDF5: cannot create ") + name);
-  if (!v.empty()) check(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data()), name);
+  put(loc, name, flat, 2);
 }
 
 template <class T> void attr(hid_t loc, const char* name, T value) {

@@ -104,6 +104,9 @@ void World::initialise() {
   sin_.resize(n);
   double rmin = INFINITY;
   for (const RigidShape& s : shapes_) rmin = std::min(rmin, s.bound_radius);
+  // A wall catches nodes up to one grain size behind it.
+  wall_reach_ = 0;
+  for (const RigidShape& s : shapes_) wall_reach_ = std::max(wall_reach_, s.bound_radius);
   margin_ = settings_.verlet_margin > 0 ? settings_.verlet_margin : 0.15 * (std::isfinite(rmin) ? rmin : 0.01);
   if (settings_.disk_contact_length <= 0) settings_.disk_contact_length = settings_.node_spacing;
   dt_bound_ = compute_stable_dt();
@@ -258,8 +261,6 @@ BodyGeom World::geom_of(int i) const {
 void World::narrow_phase() {
   StageTimer t(profile_, Stage::narrow_phase);
   NarrowPhaseSettings ns{settings_.disk_contact_length};
-  double wall_reach = 0;
-  for (const RigidShape& s : shapes_) wall_reach = std::max(wall_reach, s.bound_radius);
   stats_.max_depth = 0;
   stats_.contact_points = 0;
   stats_.body_contacts = 0;
@@ -271,7 +272,7 @@ void World::narrow_phase() {
       if (!p.points.empty()) ++stats_.body_contacts;
     } else {
       const Wall& w = walls_[-(p.id.b + 1)];
-      collide_wall(a, WallGeom{w.a, w.b, w.normal, wall_reach}, ns, p.points);
+      collide_wall(a, WallGeom{w.a, w.b, w.normal, wall_reach_}, ns, p.points);
     }
     stats_.contact_points += static_cast<int>(p.points.size());
     for (const ContactPoint& c : p.points) stats_.max_depth = std::max(stats_.max_depth, c.depth);

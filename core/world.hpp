@@ -177,6 +177,7 @@ class World {
   std::vector<double> ref_theta_;
   std::vector<Vec2> ref_wall_;
   double margin_ = 0;
+  double wall_reach_ = 0;  // [m] deepest wall penetration detected
   double dt_ = 0, dt_bound_ = 0, time_ = 0;
   std::int64_t step_ = 0;
   bool initialised_ = false;
