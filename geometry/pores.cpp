@@ -1,7 +1,9 @@
 #include "geometry/pores.hpp"
 
+#include <opencv2/core/version.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -17,6 +19,46 @@ bool is_boundary_solid(const cv::Mat1b& m, int r, int c) {
          (r + 1 < m.rows && m(r + 1, c));
 }
 }  // namespace
+
+cv::Mat1f exact_distance_map(const cv::Mat1b& mask) {
+  cv::Mat1f d;
+#if CV_VERSION_MAJOR > 4 || (CV_VERSION_MAJOR == 4 && CV_VERSION_MINOR >= 8)
+  cv::distanceTransform(mask, d, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+#else
+  // OpenCV < 4.8 forms q^2 - p^2 from float squares of column indices in its
+  // row pass: wrong beyond ~4096 columns (opencv/opencv#22732; Debian 12 has
+  // 4.6). Its column pass is exact at any height, so a wide raster goes
+  // through transposed, or, wide both ways, in strips of 4096 columns whose
+  // inner 2048 are kept: exact wherever a pixel's distance is below the
+  // 1024-column overlap, which is checked.
+  const int safe = 4096, overlap = 1024;
+  if (mask.cols <= safe) {
+    cv::distanceTransform(mask, d, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  } else if (mask.rows <= safe) {
+    cv::Mat1b t;
+    cv::transpose(mask, t);
+    cv::Mat1f dt;
+    cv::distanceTransform(t, dt, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    cv::transpose(dt, d);
+  } else {
+    d.create(mask.size());
+    const int core = safe - 2 * overlap;
+    for (int c0 = 0; c0 < mask.cols; c0 += core) {
+      const int a = std::max(0, c0 - overlap), b = std::min(mask.cols, c0 + core + overlap);
+      cv::Mat1f part;
+      cv::distanceTransform(mask.colRange(a, b), part, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+      const int k1 = std::min(mask.cols, c0 + core);
+      double top = 0;
+      cv::minMaxLoc(part.colRange(c0 - a, k1 - a), nullptr, &top);
+      if (top > overlap)
+        throw std::runtime_error("distance map: a pore wider than 1024 px in a raster over 4096 px each way; OpenCV < 4.8 "
+                                 "cannot map it exactly (opencv#22732): lower --px-per-mm");
+      part.colRange(c0 - a, k1 - a).copyTo(d.colRange(c0, k1));
+    }
+  }
+#endif
+  return d;
+}
 
 cv::Point2d refine_inscribed_circle(const cv::Mat1b& mask, cv::Point peak, double d_peak, double& radius) {
   // Within `box` px of the peak, the distance to the boundary is at most
@@ -87,7 +129,7 @@ PoreMap analyse_pores(const cv::Mat1b& mask, const PoreOptions& o) {
   if (cv::countNonZero(mask > 1)) throw std::invalid_argument("the mask must hold 0 (solid) and 1 (void)");
 
   auto t0 = clk::now();
-  cv::distanceTransform(mask, p.dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  p.dist = exact_distance_map(mask);
   p.seconds.edt = since(t0);
 
   t0 = clk::now();

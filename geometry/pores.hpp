@@ -68,6 +68,11 @@ PoreMap analyse_pores(const cv::Mat1b& void_mask, const PoreOptions& o);
 // measured on deposited packings plus a margin, see docs/pores.md.
 std::int64_t pore_analysis_bytes(std::int64_t rows, std::int64_t cols, bool chambers);
 
+// The exact EDT of the void (1) to the solid (0): OpenCV's DIST_L2,
+// DIST_MASK_PRECISE, with a work-around for OpenCV < 4.8, whose result is
+// wrong beyond 4096 columns (see pores.cpp).
+cv::Mat1f exact_distance_map(const cv::Mat1b& void_mask);
+
 // The largest inscribed circle near `peak` (used by analyse_pores).
 cv::Point2d refine_inscribed_circle(const cv::Mat1b& void_mask, cv::Point peak, double d_peak, double& radius);
 

@@ -318,3 +318,33 @@ TEST(PoresPsd, HistogramsAndCumulativeCurves) {
 
 }  // namespace
 }  // namespace sg::geom
+
+namespace sg::geom {
+namespace {
+
+// OpenCV 4.6's precise distance transform is wrong beyond 4096 columns
+// (opencv#22732): the map must stay exact for wide rasters (transposed) and
+// for rasters wide both ways (strips). Checked against brute force at
+// sampled pixels of a random mask with distances below 40 px.
+TEST(PoresDistance, ExactBeyond4096Columns) {
+  for (const cv::Size size : {cv::Size(9000, 300), cv::Size(4300, 4200)}) {
+    cv::Mat1b m(size, static_cast<unsigned char>(1));
+    cv::RNG rng(3);
+    for (int k = 0; k < m.rows * m.cols / 60; ++k) m(rng.uniform(0, m.rows), rng.uniform(0, m.cols)) = 0;
+    const cv::Mat1f d = exact_distance_map(m);
+    double worst = 0;
+    for (int k = 0; k < 4000; ++k) {
+      const int r = rng.uniform(0, m.rows), c = k < 2000 ? rng.uniform(m.cols - 200, m.cols) : rng.uniform(0, m.cols);
+      double best = INFINITY;
+      for (int y = std::max(0, r - 40); y < std::min(m.rows, r + 41); ++y)
+        for (int x = std::max(0, c - 40); x < std::min(m.cols, c + 41); ++x)
+          if (!m(y, x)) best = std::min(best, std::hypot(double(x - c), double(y - r)));
+      ASSERT_LT(best, 40);
+      worst = std::max(worst, std::abs(d(r, c) - best));
+    }
+    EXPECT_LT(worst, 1e-4) << size;
+  }
+}
+
+}  // namespace
+}  // namespace sg::geom
