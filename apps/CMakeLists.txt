@@ -1,3 +1,3 @@
-add_executable(softgrain main.cpp cmd_deposit.cpp cmd_shapes.cpp cmd_oedometer.cpp
+add_executable(softgrain main.cpp cmd_deposit.cpp cmd_shapes.cpp cmd_oedometer.cpp cmd_sweep.cpp
                          cmd_pores.cpp pore_figures.cpp plot.cpp)
 target_link_libraries(softgrain PRIVATE softgrain_core CLI11::CLI11 softgrain_warnings opencv_imgcodecs)

@@ -1,6 +1,6 @@
 add_library(softgrain_core
   world.cpp world_soft.cpp
-  config.cpp
+  config.cpp sweep_config.cpp sweep.cpp sweep_tables.cpp process_pool.cpp
   deposition.cpp oedometer.cpp
   measurements.cpp
   snapshot.cpp

@@ -11,9 +11,19 @@ ConfigTable::ConfigTable(const toml::table* t, std::string file, std::string pre
     : t_(t), file_(std::move(file)), prefix_(std::move(prefix)), line_(line) {}
 
 void ConfigTable::fail(const std::string& key, const std::string& what) const {
-  long line = line_;
-  if (t_ && t_->contains(key)) line = static_cast<long>(t_->get(key)->source().begin.line);
-  throw InputError(file_, line, prefix_ + key, what);
+  throw InputError(file_, line_of(key), prefix_ + key, what);
+}
+
+long ConfigTable::line_of(const std::string& key) const {
+  if (t_ && t_->contains(key)) return static_cast<long>(t_->get(key)->source().begin.line);
+  return line_;
+}
+
+const toml::array* ConfigTable::array(const std::string& key) {
+  const toml::node* n = get(key);
+  if (!n) return nullptr;
+  if (!n->as_array()) fail(key, "expected an array");
+  return n->as_array();
 }
 
 const toml::node* ConfigTable::get(const std::string& key) {

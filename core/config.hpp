@@ -11,6 +11,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sg {
@@ -26,6 +27,9 @@ class ConfigTable {
   std::string string(const std::string& key, const std::string& def);
   std::vector<std::string> strings(const std::string& key, const std::vector<std::string>& def);
   bool has(const std::string& key) const;
+  // The raw array at key (nullptr when absent); a non-array is an error.
+  const toml::array* array(const std::string& key);
+  long line_of(const std::string& key) const;   // line of the key, else of the table
   ConfigTable table(const std::string& key);   // empty table when absent
   std::vector<std::string> keys() const;       // all keys present (for maps)
   // Error at a key of this table (line of the key, or of the table).
@@ -45,8 +49,12 @@ class ConfigTable {
 class ConfigFile {
  public:
   explicit ConfigFile(const std::string& path);  // InputError if unreadable/invalid
+  // A document built in memory (a sweep's base config with overrides);
+  // `path` names it in errors and anchors relative paths.
+  ConfigFile(std::string path, toml::table doc) : path_(std::move(path)), doc_(std::move(doc)) {}
   ConfigTable root() { return ConfigTable(&doc_, path_, "", 0); }
   const std::string& path() const { return path_; }
+  const toml::table& doc() const { return doc_; }
 
  private:
   std::string path_;

@@ -4,6 +4,7 @@
 // criterion holds. The same builder serves the command line, tests and
 // benchmarks.
 #include "contact/contact_params.hpp"
+#include "core/config.hpp"
 #include "core/measurements.hpp"
 #include "core/run_output.hpp"
 #include "core/world.hpp"
@@ -56,6 +57,7 @@ struct DepositionConfig {
 };
 
 DepositionConfig read_deposition_config(const std::string& path);  // InputError
+DepositionConfig read_deposition_config(ConfigFile& file);          // relative paths from file.path()
 std::string to_toml(const DepositionConfig& c);                    // effective config
 std::vector<std::string> default_shape_files();
 

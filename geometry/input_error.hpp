@@ -21,7 +21,7 @@ class InputError : public std::runtime_error {
   static std::string format(const std::string& f, long line, const std::string& k,
                             const std::string& w) {
     std::string s = f;
-    if (line > 0) s += ":" + std::to_string(line);
+    if (line > 0) s.append(":").append(std::to_string(line));  // not ":" + string: GCC 12 -Wrestrict false positive
     if (!k.empty()) s += ": " + k;
     return s + ": " + w;
   }

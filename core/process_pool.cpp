@@ -1,0 +1,84 @@
+#include "core/process_pool.hpp"
+
+#include "core/deposition.hpp"
+#include "geometry/input_error.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+namespace sg {
+namespace {
+[[noreturn]] void child(const ProcessTask& t) {
+  const int fd = ::open(t.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd >= 0) {
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+    ::close(fd);
+  }
+  int code = 1;
+  try {
+    code = t.body();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    code = 2;
+  } catch (const SimulationError& e) {
+    std::fprintf(stderr, "error: simulation stopped: %s\n", e.what());
+    code = 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    code = 1;
+  }
+  std::fflush(stdout);
+  std::fflush(stderr);
+  ::_exit(code);  // no atexit handlers or static destructors of the parent's state
+}
+
+int status_code(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 1;
+}
+}  // namespace
+
+int hardware_jobs() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n > 0 ? static_cast<int>(n) : 1;
+}
+
+std::vector<int> run_processes(const std::vector<ProcessTask>& tasks, int jobs,
+                               const std::function<void(std::size_t, int)>& done) {
+  std::vector<int> codes(tasks.size(), -1);
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0;
+  std::fflush(nullptr);  // the children must not inherit unflushed parent output
+  while (next < tasks.size() || !running.empty()) {
+    while (next < tasks.size() && static_cast<int>(running.size()) < std::max(1, jobs)) {
+      const pid_t pid = ::fork();
+      if (pid < 0) throw std::runtime_error(std::string("cannot start a run process: ") + std::strerror(errno));
+      if (pid == 0) child(tasks[next]);
+      running[pid] = next++;
+    }
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("waiting for run processes: ") + std::strerror(errno));
+    }
+    auto it = running.find(pid);
+    if (it == running.end()) continue;
+    codes[it->second] = status_code(status);
+    done(it->second, codes[it->second]);
+    running.erase(it);
+  }
+  return codes;
+}
+
+}  // namespace sg

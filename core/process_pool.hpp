@@ -1,0 +1,26 @@
+#pragma once
+// Independent runs as child processes (fork, no exec): a crash, a blow-up or
+// an exception in one run ends only its own process, and the others go on.
+// At most `jobs` children run at once.
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace sg {
+
+struct ProcessTask {
+  std::function<int()> body;  // runs in the child; returns its exit code
+  std::string log;            // the child's stdout and stderr go to this file
+};
+
+// Runs every task; done(i, code) is called in the parent as task i ends
+// (code: its exit status, or 128 + the signal that killed it). Exceptions
+// in a child become "error: ..." in its log and exit codes 2 (bad input),
+// 3 (simulation stopped) or 1 (anything else), as on the command line.
+std::vector<int> run_processes(const std::vector<ProcessTask>& tasks, int jobs,
+                               const std::function<void(std::size_t, int)>& done);
+
+int hardware_jobs();  // cores available to this process
+
+}  // namespace sg

@@ -1,0 +1,303 @@
+#include "core/sweep.hpp"
+
+#include "core/process_pool.hpp"
+#include "core/run_output.hpp"
+
+#include <toml++/toml.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace sg {
+namespace {
+constexpr double nan_v = std::numeric_limits<double>::quiet_NaN();
+
+using Metrics = std::vector<std::pair<std::string, double>>;
+
+// A child hands its numbers to the parent through a small TOML file in its
+// run directory (full precision; nan where undefined).
+void write_metrics(const std::string& path, const Metrics& m) {
+  std::ostringstream o;
+  o.precision(17);
+  for (const auto& [k, v] : m) {
+    if (std::isfinite(v)) o << k << " = " << v << "\n";
+    else o << k << " = nan\n";
+  }
+  write_file_atomic(path, o.str());
+}
+
+Metrics read_metrics(const std::string& path, const std::vector<std::string>& names) {
+  Metrics m;
+  toml::table t;
+  try {
+    t = toml::parse_file(path);
+  } catch (const std::exception&) {
+    return m;
+  }
+  for (const std::string& k : names) m.emplace_back(k, t[k].value<double>().value_or(nan_v));
+  return m;
+}
+
+// The last "error:" line of a run's log: the reason for the CSV row.
+std::string last_error(const std::string& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.rfind("error:", 0) == 0) last = line.substr(7);
+  return last;
+}
+
+void set_threads(int n) {
+#ifdef _OPENMP
+  omp_set_num_threads(n);
+#else
+  (void)n;
+#endif
+}
+
+Metrics deposit_metrics(const DepositionResult& r, double d) {
+  return {{"equilibrium", r.equilibrium ? 1.0 : 0.0}, {"e_hull", r.void_ratio.hull},
+          {"e_window", r.void_ratio.window},          {"z", r.coordination.z},
+          {"rattlers", static_cast<double>(r.coordination.rattlers)},
+          {"max_depth_over_d", r.max_depth / d},      {"energy_residual", r.energy_residual},
+          {"time_s", r.time},                         {"steps", static_cast<double>(r.steps)},
+          {"wall_s", r.wall_seconds}};
+}
+
+Metrics oedometer_metrics(const OedometerResult& r, double d) {
+  const OedometerRecord& t1 = r.records.front();
+  const OedometerRecord& t2 = r.records.back();
+  return {{"oedo_e_t1", t1.void_ratio},       {"oedo_e_t2", t2.void_ratio},
+          {"oedo_e_hull_t1", t1.void_ratio_hull}, {"oedo_e_hull_t2", t2.void_ratio_hull},
+          {"oedo_e_window_t1", t1.void_ratio_window}, {"oedo_e_window_t2", t2.void_ratio_window},
+          {"oedo_dr_t2", t2.relative_density}, {"oedo_sigma_v_t2_Pa", t2.sigma_v},
+          {"oedo_k0_t2", t2.k0},               {"oedo_z_t2", t2.z},
+          {"oedo_index_log", r.index.slope_log}, {"oedo_index_linear_per_Pa", r.index.slope_linear},
+          {"oedo_max_inertial", r.max_inertial}, {"oedo_max_depth_over_d", r.max_depth_run / d},
+          {"oedo_wall_s", r.wall_seconds}};
+}
+
+std::vector<std::string> names_of(const Metrics& m) {
+  std::vector<std::string> n;
+  for (const auto& kv : m) n.push_back(kv.first);
+  return n;
+}
+}  // namespace
+
+double SweepOutcome::metric(const std::string& name) const {
+  for (const auto& [k, v] : metrics)
+    if (k == name) return v;
+  return nan_v;
+}
+
+const std::vector<std::string>& deposit_metric_names() {
+  static const std::vector<std::string> n = names_of(deposit_metrics(DepositionResult{}, 1));
+  return n;
+}
+
+const std::vector<std::string>& oedometer_metric_names() {
+  static const std::vector<std::string> n = [] {
+    OedometerResult r;
+    r.records.resize(1);
+    return names_of(oedometer_metrics(r, 1));
+  }();
+  return n;
+}
+
+namespace {
+namespace fs = std::filesystem;
+using clk = std::chrono::steady_clock;
+
+std::string exit_text(int code, const std::string& log) {
+  const std::string why = last_error(log);
+  if (!why.empty()) return why;
+  if (code > 128) return "killed by signal " + std::to_string(code - 128);
+  return "exit code " + std::to_string(code);
+}
+
+void classify(SweepOutcome& out, int code, const std::string& dir, const std::string& phase,
+              const std::vector<std::string>& names) {
+  out.code = code;
+  if (code == 0) out.metrics = read_metrics(dir + "/" + phase + "_metrics.toml", names);
+  if (code != 0 || out.metrics.empty()) {
+    out.status = "failed";
+    out.message = exit_text(code, dir + "/" + phase + ".log");
+  } else if (phase == "deposit" && out.metric("equilibrium") != 1) {
+    out.status = "no_equilibrium";
+    out.message = "equilibrium not reached by run.max_time";
+  } else {
+    out.status = "ok";
+  }
+}
+
+void progress(const SweepOptions& o, const char* phase, std::size_t done, std::size_t total,
+              const std::string& name, const SweepOutcome& out, const char* key, clk::time_point t0) {
+  if (!o.progress) return;
+  std::fprintf(stderr, "sweep: %s %zu/%zu %s: %s", phase, done, total, name.c_str(), out.status.c_str());
+  if (out.status == "ok") std::fprintf(stderr, ", %s %.4f", key, out.metric(key));
+  else std::fprintf(stderr, " (%s)", out.message.c_str());
+  std::fprintf(stderr, "  [%.0f s]\n", std::chrono::duration<double>(clk::now() - t0).count());
+}
+
+struct Phase {
+  const SweepConfig& s;
+  const SweepOptions& o;
+  SweepResult& res;
+  std::string runs_dir;
+  int jobs;
+  clk::time_point t0;
+  std::string dir(std::size_t i) const { return runs_dir + "/" + res.runs[i].name; }
+};
+
+void deposit_phase(Phase& p) {
+  std::vector<ProcessTask> tasks;
+  for (std::size_t i = 0; i < p.res.runs.size(); ++i) {
+    const std::string dir = p.dir(i);
+    fs::create_directories(dir);
+    const SweepRun& r = p.res.runs[i];
+    tasks.push_back({[&r, dir, threads = p.s.threads] {
+                       set_threads(threads);
+                       const DepositionResult d = run_deposition(r.config, {dir + "/deposit", true, false});
+                       write_metrics(dir + "/deposit_metrics.toml", deposit_metrics(d, r.config.diameter));
+                       return 0;
+                     },
+                     dir + "/deposit.log"});
+  }
+  p.res.deposit.assign(tasks.size(), {});
+  std::size_t done = 0;
+  run_processes(tasks, p.jobs, [&](std::size_t i, int code) {
+    classify(p.res.deposit[i], code, p.dir(i), "deposit", deposit_metric_names());
+    if (p.res.deposit[i].status == "failed") ++p.res.failed;
+    progress(p.o, "deposit", ++done, tasks.size(), p.res.runs[i].name, p.res.deposit[i], "e_hull", p.t0);
+  });
+}
+
+std::vector<int> group_of(const SweepRun& r, int axis) {
+  std::vector<int> g = r.index;
+  g[axis] = -1;
+  return g;
+}
+
+int axis_index(const SweepConfig& s, const std::string& key) {
+  for (std::size_t k = 0; k < s.grid.size(); ++k)
+    if (s.grid[k].key == key) return static_cast<int>(k);
+  return -1;
+}
+
+}  // namespace
+
+std::vector<SweepLimits> sweep_limits(const SweepConfig& s, const SweepResult& res) {
+  const int ax = axis_index(s, s.limits_over);
+  if (ax < 0) return {};
+  std::map<std::vector<int>, std::map<int, std::pair<double, int>>> sums;  // group -> value -> (sum e, n)
+  for (std::size_t i = 0; i < res.runs.size(); ++i) {
+    auto& cell = sums[group_of(res.runs[i], ax)];
+    if (res.deposit[i].status != "ok") continue;
+    auto& [sum, n] = cell[res.runs[i].index[ax]];
+    sum += res.deposit[i].metric("e_" + s.limits_measure);
+    ++n;
+  }
+  std::vector<SweepLimits> out;
+  for (const auto& [group, values] : sums) {
+    SweepLimits l;
+    l.index = group;
+    for (const auto& [v, sn] : values) {
+      const double e = sn.first / sn.second;
+      if (!l.valid || e < l.e_min) l.e_min = e, l.at_min = s.grid[ax].labels[v];
+      if (!l.valid || e > l.e_max) l.e_max = e, l.at_max = s.grid[ax].labels[v];
+      l.valid = true;
+    }
+    l.valid = values.size() >= 2 && l.e_max > l.e_min;
+    out.push_back(l);
+  }
+  return out;
+}
+
+namespace {
+const SweepLimits* limits_for(const SweepConfig& s, const SweepResult& res, const SweepRun& r) {
+  const int ax = axis_index(s, s.limits_over);
+  if (ax < 0) return nullptr;
+  for (const SweepLimits& l : res.limits)
+    if (l.index == group_of(r, ax)) return &l;
+  return nullptr;
+}
+
+bool oedometer_wanted(const SweepConfig& s, const SweepRun& r) {
+  if (!s.oedometer) return false;
+  for (const auto& [axis, value] : s.oedo_at)
+    if (s.grid[axis].numbers[r.index[axis]] != value) return false;
+  return true;
+}
+
+void oedometer_phase(Phase& p) {
+  std::vector<ProcessTask> tasks;
+  std::vector<std::size_t> which;
+  p.res.oedometer.assign(p.res.runs.size(), {});
+  for (std::size_t i = 0; i < p.res.runs.size(); ++i) {
+    const SweepRun& r = p.res.runs[i];
+    SweepOutcome& out = p.res.oedometer[i];
+    if (!oedometer_wanted(p.s, r)) continue;
+    if (p.res.deposit[i].status != "ok") {
+      out.status = "skipped", out.message = "its deposition did not finish in equilibrium";
+      continue;
+    }
+    OedometerConfig c = p.s.oedo;
+    if (!p.s.oedo_sets_limits) {
+      const SweepLimits* l = limits_for(p.s, p.res, r);
+      if (!l || !l->valid) {
+        out.status = "skipped", out.message = "no e_min/e_max: fewer than two finished " + p.s.limits_over + " values";
+        continue;
+      }
+      c.e_min = l->e_min, c.e_max = l->e_max;
+      c.measure = p.s.limits_measure;
+    }
+    const std::string dir = p.dir(i);
+    tasks.push_back({[c, dir, d = r.config.diameter, threads = p.s.threads] {
+                       set_threads(threads);
+                       const OedometerResult o = run_oedometer(c, dir + "/deposit", {dir + "/oedometer", true, false});
+                       write_metrics(dir + "/oedometer_metrics.toml", oedometer_metrics(o, d));
+                       return 0;
+                     },
+                     dir + "/oedometer.log"});
+    which.push_back(i);
+  }
+  std::size_t done = 0;
+  run_processes(tasks, p.jobs, [&](std::size_t k, int code) {
+    const std::size_t i = which[k];
+    classify(p.res.oedometer[i], code, p.dir(i), "oedometer", oedometer_metric_names());
+    if (p.res.oedometer[i].status == "failed") ++p.res.failed;
+    progress(p.o, "oedometer", ++done, tasks.size(), p.res.runs[i].name, p.res.oedometer[i], "oedo_index_log", p.t0);
+  });
+}
+}  // namespace
+
+SweepResult run_sweep(const SweepConfig& s, const SweepOptions& o) {
+  SweepResult res;
+  res.runs = expand_sweep(s);
+  const RunDirectory out(o.out_dir, o.force);
+  std::error_code ec;
+  fs::remove(out.file("snapshots"), ec);  // made by RunDirectory; a sweep's snapshots are in its runs
+  out.write("sweep.toml", to_toml(s));
+  const int jobs = o.jobs >= 0 ? o.jobs : s.jobs;
+  Phase p{s, o, res, out.file("runs"), jobs > 0 ? jobs : hardware_jobs(), clk::now()};
+  deposit_phase(p);
+  res.limits = sweep_limits(s, res);
+  if (s.oedometer) oedometer_phase(p);
+  res.wall_seconds = std::chrono::duration<double>(clk::now() - p.t0).count();
+  out.write("runs.csv", runs_csv(s, res));
+  out.write("sweep.csv", sweep_csv(s, res));
+  if (!s.limits_over.empty()) out.write("limits.csv", limits_csv(s, res));
+  out.write("summary.json", sweep_summary_json(s, res));
+  return res;
+}
+
+}  // namespace sg
