@@ -34,6 +34,8 @@ OedometerConfig read_oedometer_config(const std::string& path) {
     if ((c.e_min > 0 || c.e_max > 0) && !(c.e_max > c.e_min))
       t.fail("e_max", "must be > e_min (both from a sweep), or leave both out");
     c.relative_density = t.number("relative_density", c.relative_density, Range::fraction);
+    c.measure = t.string("measure", c.measure);
+    if (c.measure != "hull" && c.measure != "window") t.fail("measure", "must be \"hull\" or \"window\"");
     c.max_stress = t.number("max_stress", c.max_stress, Range::non_negative);
     c.max_strain = t.number("max_strain", c.max_strain, Range::fraction);
     if (c.max_strain <= 0 || c.max_strain >= 0.9) t.fail("max_strain", "must be in (0, 0.9)");
@@ -67,7 +69,7 @@ std::string to_toml(const OedometerConfig& c) {
   o.precision(17);
   o << "# softgrain oedometer: effective configuration\n# source: " << c.source << "\n\n"
     << "[piston]\nvelocity = " << c.velocity << "  # m/s\ngap = " << c.gap << "  # m\n\n"
-    << "[stop]\ne_min = " << c.e_min << "\ne_max = " << c.e_max << "\nrelative_density = " << c.relative_density
+    << "[stop]\ne_min = " << c.e_min << "\ne_max = " << c.e_max << "\nrelative_density = " << c.relative_density << "\nmeasure = \"" << c.measure << '"'
     << "\nmax_stress = " << c.max_stress << "  # Pa\nmax_strain = " << c.max_strain << "\nmax_time = " << c.max_time
     << "  # s\n\n[record]\noutput_interval = " << c.output_interval << "  # s\n\n"
     << "[index]\nstress_min = " << c.index_stress_min << "  # Pa\nstress_max = " << c.index_stress_max
@@ -168,7 +170,14 @@ OedometerRecord measure(const World& w, const Box& box, const OedometerConfig& c
   r.k0 = r.sigma_v > 0 ? r.sigma_h / r.sigma_v : 0;
   const double as = solid_area(w);
   r.void_ratio = (box.width * r.height - as) / as;
-  r.relative_density = c.e_max > c.e_min ? (c.e_max - r.void_ratio) / (c.e_max - c.e_min)
+  // Relative density on the measure e_min and e_max were taken with (the
+  // depositions of a sweep): the box of a small sample counts the wall gaps
+  // as voids (box e above hull e by 0.05-0.2 at 30-60 grains).
+  const VoidRatio vr = void_ratio(w, d);
+  r.void_ratio_hull = vr.hull;
+  r.void_ratio_window = vr.window;
+  const double e_rd = c.measure == "window" ? vr.window : vr.hull;
+  r.relative_density = c.e_max > c.e_min ? (c.e_max - e_rd) / (c.e_max - c.e_min)
                                           : std::numeric_limits<double>::quiet_NaN();
   r.z = coordination(w).z;
   r.max_depth = w.stats().max_depth;
@@ -178,7 +187,7 @@ OedometerRecord measure(const World& w, const Box& box, const OedometerConfig& c
 }
 
 std::string csv_header() {
-  return "time_s,piston_y_m,height_m,strain,sigma_v_Pa,sigma_h_Pa,K0,void_ratio,relative_density,z,"
+  return "time_s,piston_y_m,height_m,strain,sigma_v_Pa,sigma_h_Pa,K0,void_ratio,void_ratio_hull,void_ratio_window,relative_density,z,"
          "max_depth_m,inertial_number,kinetic_J,elastic_J,damping_J,friction_J,wall_work_J\n";
 }
 
@@ -186,7 +195,7 @@ std::string csv_row(const OedometerRecord& r, const EnergyBalance& e) {
   std::ostringstream o;
   o.precision(9);
   o << r.time << ',' << r.piston_y << ',' << r.height << ',' << r.strain << ',' << r.sigma_v << ',' << r.sigma_h
-    << ',' << r.k0 << ',' << r.void_ratio << ',' << r.relative_density << ',' << r.z << ',' << r.max_depth << ','
+    << ',' << r.k0 << ',' << r.void_ratio << ',' << r.void_ratio_hull << ',' << r.void_ratio_window << ',' << r.relative_density << ',' << r.z << ',' << r.max_depth << ','
     << r.inertial << ',' << e.kinetic << ',' << e.elastic << ',' << e.damping << ',' << e.friction << ','
     << e.wall_work << '\n';
   return o.str();
@@ -220,7 +229,7 @@ Json summary_json(const OedometerConfig& c, const std::string& packing, const Oe
   auto state = [](const OedometerRecord& q) {
     Json j;
     j.num("time_s", q.time).num("sigma_v_Pa", q.sigma_v).num("sigma_h_Pa", q.sigma_h).num("K0", q.k0)
-        .num("void_ratio", q.void_ratio).num("relative_density", q.relative_density).num("z", q.z)
+        .num("void_ratio", q.void_ratio).num("void_ratio_hull", q.void_ratio_hull).num("void_ratio_window", q.void_ratio_window).num("relative_density", q.relative_density).num("z", q.z)
         .num("strain", q.strain);
     return j;
   };

@@ -21,6 +21,8 @@ struct OedometerConfig {
   double e_min = 0, e_max = 0;     // [-] void ratios of the densest/loosest packings (a sweep);
                                    //     both 0: no relative-density criterion
   double relative_density = 0.8;   // [-] stop when (e_max - e) / (e_max - e_min) >= this
+  std::string measure = "hull";    // e of the relative density: "hull" (seed 001) or "window",
+                                   // the measure e_min/e_max were taken with
   double max_stress = 0;           // [Pa] stop when sigma_v >= this (0: off)
   double max_strain = 0.25;        // [-] stop when the piston travel / initial height >= this
   double max_time = 20;            // [s] simulated-time limit
@@ -41,6 +43,7 @@ struct OedometerRecord {
   double time = 0, piston_y = 0, height = 0, strain = 0;  // [s], [m], [m], [-]
   double sigma_v = 0, sigma_h = 0, k0 = 0;                 // [Pa], [Pa], [-]
   double void_ratio = 0, relative_density = 0;             // [-] (box method), [-] (NaN without e_min/e_max)
+  double void_ratio_hull = 0, void_ratio_window = 0;      // [-] the deposition's measures (measurements.hpp)
   double z = 0, max_depth = 0, inertial = 0;               // [-], [m], [-]
 };
 
