@@ -7,7 +7,7 @@ BUILD := build/release
 JOBS  ?= $(shell nproc)
 DEPS  := cmake g++ make pkg-config libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev \
          libboost-dev libsuitesparse-dev libopencv-dev libtomlplusplus-dev libcli11-dev \
-         libhdf5-dev libgtest-dev libbenchmark-dev
+         libhdf5-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin
 
 .PHONY: deps build demo test bench asan clean
 

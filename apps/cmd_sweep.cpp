@@ -1,4 +1,5 @@
 #include "apps/commands.hpp"
+#include "apps/mpi_farm.hpp"
 #include "core/sweep.hpp"
 
 #include <cstdio>
@@ -26,7 +27,12 @@ void add_sweep(CLI::App& app) {
 
 int run_sweep_command() {
   const SweepConfig s = read_sweep_config(args.config);
-  const SweepResult r = run_sweep(s, {args.out, args.force, !args.quiet, args.jobs});
+  MpiFarm farm(nullptr, nullptr);  // `mpirun -np N softgrain sweep`: the runs spread over N ranks
+  SweepOptions o{args.out, args.force, !args.quiet, args.jobs};
+  o.rank = farm.rank(), o.ranks = farm.ranks(), o.barrier = farm.barrier();
+  if (o.ranks > 1 && args.jobs < 0) o.jobs = 1;  // one run per rank unless told otherwise
+  const SweepResult r = run_sweep(s, o);
+  if (o.rank != 0) return 0;
   int ok = 0;
   for (const SweepOutcome& d : r.deposit) ok += d.status == "ok";
   std::printf("sweep: %zu runs, %d in equilibrium, %d failed, %.1f s wall clock\n", r.runs.size(), ok, r.failed,

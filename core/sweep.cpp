@@ -158,11 +158,41 @@ struct Phase {
   std::string dir(std::size_t i) const { return runs_dir + "/" + res.runs[i].name; }
 };
 
+// Runs this rank's share of `tasks` (index i of task k: which[k]) and
+// leaves each exit code in runs/NAME/PHASE.status; after the barrier every
+// rank reads every run's outcome from the files, so all ranks agree.
+void run_share(Phase& p, const char* phase, const std::vector<ProcessTask>& tasks,
+               const std::vector<std::size_t>& which, std::vector<SweepOutcome>& outs,
+               const std::vector<std::string>& names, const char* key) {
+  std::vector<ProcessTask> mine;
+  std::vector<std::size_t> mine_i;
+  for (std::size_t k = 0; k < tasks.size(); ++k)
+    if (static_cast<int>(k % p.o.ranks) == p.o.rank) mine.push_back(tasks[k]), mine_i.push_back(which[k]);
+  std::size_t done = 0;
+  run_processes(mine, p.jobs, [&](std::size_t k, int code) {
+    const std::size_t i = mine_i[k];
+    write_file_atomic(p.dir(i) + "/" + phase + ".status", std::to_string(code) + "\n");
+    SweepOutcome o;
+    classify(o, code, p.dir(i), phase, names);
+    progress(p.o, phase, ++done, mine.size(), p.res.runs[i].name, o, key, p.t0);
+  });
+  p.o.barrier();
+  for (std::size_t i : which) {
+    std::ifstream in(p.dir(i) + "/" + phase + ".status");
+    int code = -1;
+    if (!(in >> code)) code = -1;
+    classify(outs[i], code, p.dir(i), phase, names);
+    if (code < 0) outs[i].message = "no exit status: the process that ran it did not finish";
+    if (outs[i].status == "failed") ++p.res.failed;
+  }
+}
+
 void deposit_phase(Phase& p) {
   std::vector<ProcessTask> tasks;
+  std::vector<std::size_t> which;
   for (std::size_t i = 0; i < p.res.runs.size(); ++i) {
     const std::string dir = p.dir(i);
-    fs::create_directories(dir);
+    if (p.o.rank == 0) fs::create_directories(dir);
     const SweepRun& r = p.res.runs[i];
     tasks.push_back({[&r, dir, threads = p.s.threads] {
                        set_threads(threads);
@@ -171,14 +201,11 @@ void deposit_phase(Phase& p) {
                        return 0;
                      },
                      dir + "/deposit.log"});
+    which.push_back(i);
   }
+  p.o.barrier();  // the run directories exist
   p.res.deposit.assign(tasks.size(), {});
-  std::size_t done = 0;
-  run_processes(tasks, p.jobs, [&](std::size_t i, int code) {
-    classify(p.res.deposit[i], code, p.dir(i), "deposit", deposit_metric_names());
-    if (p.res.deposit[i].status == "failed") ++p.res.failed;
-    progress(p.o, "deposit", ++done, tasks.size(), p.res.runs[i].name, p.res.deposit[i], "e_hull", p.t0);
-  });
+  run_share(p, "deposit", tasks, which, p.res.deposit, deposit_metric_names(), "e_hull");
 }
 
 std::vector<int> group_of(const SweepRun& r, int axis) {
@@ -270,33 +297,31 @@ void oedometer_phase(Phase& p) {
                      dir + "/oedometer.log"});
     which.push_back(i);
   }
-  std::size_t done = 0;
-  run_processes(tasks, p.jobs, [&](std::size_t k, int code) {
-    const std::size_t i = which[k];
-    classify(p.res.oedometer[i], code, p.dir(i), "oedometer", oedometer_metric_names());
-    if (p.res.oedometer[i].status == "failed") ++p.res.failed;
-    progress(p.o, "oedometer", ++done, tasks.size(), p.res.runs[i].name, p.res.oedometer[i], "oedo_index_log", p.t0);
-  });
+  run_share(p, "oedometer", tasks, which, p.res.oedometer, oedometer_metric_names(), "oedo_index_log");
 }
 }  // namespace
 
 SweepResult run_sweep(const SweepConfig& s, const SweepOptions& o) {
   SweepResult res;
   res.runs = expand_sweep(s);
-  const RunDirectory out(o.out_dir, o.force);
-  std::error_code ec;
-  fs::remove(out.file("snapshots"), ec);  // made by RunDirectory; a sweep's snapshots are in its runs
-  out.write("sweep.toml", to_toml(s));
+  if (o.rank == 0) {
+    const RunDirectory out(o.out_dir, o.force);
+    std::error_code ec;
+    fs::remove(out.file("snapshots"), ec);  // made by RunDirectory; a sweep's snapshots are in its runs
+    out.write("sweep.toml", to_toml(s));
+  }
   const int jobs = o.jobs >= 0 ? o.jobs : s.jobs;
-  Phase p{s, o, res, out.file("runs"), jobs > 0 ? jobs : hardware_jobs(), clk::now()};
+  Phase p{s, o, res, o.out_dir + "/runs", jobs > 0 ? jobs : hardware_jobs(), clk::now()};
   deposit_phase(p);
   res.limits = sweep_limits(s, res);
   if (s.oedometer) oedometer_phase(p);
   res.wall_seconds = std::chrono::duration<double>(clk::now() - p.t0).count();
-  out.write("runs.csv", runs_csv(s, res));
-  out.write("sweep.csv", sweep_csv(s, res));
-  if (!s.limits_over.empty()) out.write("limits.csv", limits_csv(s, res));
-  out.write("summary.json", sweep_summary_json(s, res));
+  if (o.rank != 0) return res;
+  const std::string dir = o.out_dir + "/";
+  write_file_atomic(dir + "runs.csv", runs_csv(s, res));
+  write_file_atomic(dir + "sweep.csv", sweep_csv(s, res));
+  if (!s.limits_over.empty()) write_file_atomic(dir + "limits.csv", limits_csv(s, res));
+  write_file_atomic(dir + "summary.json", sweep_summary_json(s, res));
   return res;
 }
 

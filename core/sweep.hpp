@@ -6,6 +6,7 @@
 // A failed run is reported in its row and leaves the others untouched.
 #include "core/sweep_config.hpp"
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -42,6 +43,12 @@ struct SweepOptions {
   bool force = false;
   bool progress = true;  // one line on stderr per finished run
   int jobs = -1;         // overrides sweep.jobs when >= 0
+  // Task farming over processes on several machines (MPI, apps/mpi_farm):
+  // this process runs the runs with index % ranks == rank; barrier() waits
+  // for every rank (the output directory is on a shared file system); rank 0
+  // makes the directory and writes the tables. One rank: a local sweep.
+  int rank = 0, ranks = 1;
+  std::function<void()> barrier = [] {};
 };
 
 // Runs the sweep and writes OUT (sweep.toml, runs/, runs.csv, sweep.csv,

@@ -64,10 +64,15 @@ std::vector<const SweepOutcome*> ok_of(const SweepResult& r, const std::vector<S
   return v;
 }
 
+// Not averaged: the equilibrium flag (only finished runs count), and wall
+// times, which depend on the machine, so that sweep.csv is the same from a
+// local and an MPI sweep (the times stay in runs.csv).
+bool averaged(const std::string& m) { return m != "equilibrium" && m != "wall_s" && m != "oedo_wall_s"; }
+
 std::string stat_cells(const std::vector<const SweepOutcome*>& outs, const std::vector<std::string>& names) {
   std::string c = std::to_string(outs.size());
   for (const std::string& m : names) {
-    if (m == "equilibrium") continue;
+    if (!averaged(m)) continue;
     const Stats st = stats(outs, m);
     c.append(",").append(cell(st.mean)).append(",").append(cell(st.std));
   }
@@ -77,7 +82,7 @@ std::string stat_cells(const std::vector<const SweepOutcome*>& outs, const std::
 std::string stat_header(const std::string& ok, const std::vector<std::string>& names) {
   std::string h = ok;
   for (const std::string& m : names)
-    if (m != "equilibrium") h.append(",").append(m).append("_mean,").append(m).append("_std");
+    if (averaged(m)) h.append(",").append(m).append("_mean,").append(m).append("_std");
   return h;
 }
 }  // namespace

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -59,4 +62,36 @@ TEST(SweepCli, BadGridKeyStopsBeforeAnyRun) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+}  // namespace
+
+namespace {
+// Issue 8: `mpirun -np 2 softgrain sweep` gives the same summary CSV as the
+// local sweep, and a run that fails on one rank is reported while the
+// others finish.
+TEST(SweepCli, MpiSweepOfFourRunsMatchesTheLocalSweep) {
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed (openmpi-bin)";
+  write("tiny3.toml",
+        "[run]\nmax_time = 0.6\n[box]\nwidth = 0.2\nheight = 0.3\n[grains]\ncount = 6\ndiameter = 0.04\n"
+        "[equilibrium]\nkinetic_ratio = 1e-3\nunbalanced_ratio = 0.05\n");
+  const std::string cfg = write("mpi.toml",
+                                "[sweep]\nbase = \"tiny3.toml\"\nseeds = [1, 2]\n[grid]\n"
+                                "\"safety.max_depth_fraction\" = [0.05, 1e-7]\n");
+  const std::string local = tmp("mpi_local"), farm = tmp("mpi_farm");
+  fs::remove_all(local);
+  fs::remove_all(farm);
+  const sg::test::CliResult a = sg::test::run_cli("sweep " + cfg + " -o " + local + " -q");
+  EXPECT_EQ(a.code, 6) << a.out;  // two runs stop at their penetration bound
+  const std::string mpirun =
+      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader mpirun -np 2 --oversubscribe ";
+  const std::string cmd = mpirun + SOFTGRAIN_BINARY + " sweep " + cfg + " -o " + farm + " -q > " + tmp("mpi.log") + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  const std::string log = slurp(tmp("mpi.log"));
+  if (log.find("built without MPI") != std::string::npos) GTEST_SKIP() << "softgrain built without MPI";
+  EXPECT_EQ(WEXITSTATUS(status), 6) << log;
+  EXPECT_NE(log.find("4 runs, 2 in equilibrium, 2 failed"), std::string::npos) << log;
+  const std::string csv = slurp(local + "/sweep.csv");
+  EXPECT_FALSE(csv.empty());
+  EXPECT_EQ(slurp(farm + "/sweep.csv"), csv);
+  EXPECT_NE(slurp(farm + "/runs.csv").find("max_depth_fraction1e-07_seed2,1e-07,2,failed,"), std::string::npos);
+}
 }  // namespace
