@@ -305,22 +305,29 @@ BodyGeom World::geom_of(int i) const {
 void World::narrow_phase() {
   StageTimer t(profile_, Stage::narrow_phase);
   NarrowPhaseSettings ns{settings_.disk_contact_length};
-  stats_.max_depth = 0;
-  stats_.contact_points = 0;
-  stats_.body_contacts = 0;
-  for (PairState& p : pairs_) {
+  double max_depth = 0;
+  int points = 0, contacts = 0;
+  // Pairs are independent (each writes its own points; the scratch hit lists
+  // are thread_local), so any thread count gives the same state, bit for bit.
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(pairs_.size());
+#pragma omp parallel for schedule(dynamic, 32) reduction(max : max_depth) reduction(+ : points, contacts)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    PairState& p = pairs_[k];
     p.points.clear();
     const BodyGeom a = geom_of(p.id.a);
     if (p.id.b >= 0) {
       collide_bodies(a, geom_of(p.id.b), ns, p.points);
-      if (!p.points.empty()) ++stats_.body_contacts;
+      if (!p.points.empty()) ++contacts;
     } else {
       const Wall& w = walls_[-(p.id.b + 1)];
       collide_wall(a, WallGeom{w.a, w.b, w.normal, wall_reach_}, ns, p.points);
     }
-    stats_.contact_points += static_cast<int>(p.points.size());
-    for (const ContactPoint& c : p.points) stats_.max_depth = std::max(stats_.max_depth, c.depth);
+    points += static_cast<int>(p.points.size());
+    for (const ContactPoint& c : p.points) max_depth = std::max(max_depth, c.depth);
   }
+  stats_.max_depth = max_depth;
+  stats_.contact_points = points;
+  stats_.body_contacts = contacts;
 }
 
 // --- 4. contact_forces: penalty, friction, damping; energy terms ------------
