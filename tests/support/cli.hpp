@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace sg::test {
@@ -29,6 +30,13 @@ inline std::string temp_file(const std::string& dir, const std::string& name) {
   const std::filesystem::path d = std::filesystem::temp_directory_path() / dir;
   std::filesystem::create_directories(d);
   return (d / name).string();
+}
+
+// Writes `body` to temp_file(dir, name) and returns the path.
+inline std::string write_temp_file(const std::string& dir, const std::string& name, const std::string& body) {
+  const std::string p = temp_file(dir, name);
+  std::ofstream(p) << body;
+  return p;
 }
 
 }  // namespace sg::test

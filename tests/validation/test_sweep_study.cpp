@@ -21,9 +21,7 @@ namespace sg {
 namespace {
 
 std::string write(const std::string& name, const std::string& body) {
-  const std::string p = test::temp_file("softgrain_sweep_study", name);
-  std::ofstream(p) << body;
-  return p;
+  return test::write_temp_file("softgrain_sweep_study", name, body);
 }
 
 struct PointStats {
