@@ -1,5 +1,7 @@
 #include "apps/commands.hpp"
 #include "core/deposition.hpp"
+#include "core/signals.hpp"
+#include "geometry/input_error.hpp"
 
 #include <cstdio>
 #include <string>
@@ -7,7 +9,7 @@
 namespace sg::app {
 namespace {
 struct DepositArgs {
-  std::string config, out = "runs/deposit";
+  std::string config, out = "runs/deposit", resume;
   bool force = false, quiet = false;
 } args;
 CLI::App* cmd = nullptr;
@@ -20,11 +22,21 @@ void add_deposit(CLI::App& app) {
   cmd->add_option("-o,--output", args.out, "run directory to create")->capture_default_str();
   cmd->add_flag("--force", args.force, "overwrite a non-empty run directory");
   cmd->add_flag("-q,--quiet", args.quiet, "no progress line on stderr");
+  cmd->add_option("--resume", args.resume,
+                  "continue RUN_DIR exactly from its newest good checkpoint (config: RUN_DIR/config.toml, "
+                  "where only run.max_time may be changed)");
 }
 
 int run_deposit() {
-  DepositionConfig c = args.config.empty() ? DepositionConfig{} : read_deposition_config(args.config);
-  const DepositionResult r = run_deposition(c, {args.out, args.force, !args.quiet});
+  if (!args.resume.empty() && !args.config.empty())
+    throw InputError(args.config, 0, "", "--resume takes its configuration from RUN_DIR/config.toml; give no config file");
+  const StopSignals stop;  // SIGINT/SIGTERM: checkpoint, then exit 5 (apps/main.cpp)
+  RunOptions o{args.out, args.force, !args.quiet};
+  if (!args.resume.empty()) o.out_dir = args.resume, o.resume = true;
+  DepositionConfig c = o.resume             ? read_deposition_config(o.out_dir + "/config.toml")
+                       : args.config.empty() ? DepositionConfig{}
+                                             : read_deposition_config(args.config);
+  const DepositionResult r = run_deposition(c, o);
   std::printf("deposit: %d grains, %lld steps, %.3f s simulated in %.1f s wall clock\n", c.count,
               static_cast<long long>(r.steps), r.time, r.wall_seconds);
   std::printf("  equilibrium %s (kinetic ratio %.2e, unbalanced ratio %.4f)\n",
@@ -33,7 +45,7 @@ int run_deposit() {
               r.void_ratio.hull, r.void_ratio.window, r.coordination.z, r.max_depth,
               100 * r.max_depth / c.diameter);
   std::printf("  energy balance residual %.3f%% of the gravitational energy released\n", 100 * r.energy_residual);
-  std::printf("results in %s/ (summary.json, timeseries.csv, final.h5, snapshots/)\n", args.out.c_str());
+  std::printf("results in %s/ (summary.json, timeseries.csv, final.h5, snapshots/)\n", o.out_dir.c_str());
   return r.equilibrium ? 0 : 4;
 }
 

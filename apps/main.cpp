@@ -1,8 +1,12 @@
 // softgrain: the command line. Thin mains over the libraries; every user
 // mistake ends as one line "error: FILE:LINE: key: what is wrong" and a
-// non-zero exit code (2 bad input, 3 simulation stopped, 1 other failure).
+// non-zero exit code: 2 bad input, 3 simulation stopped (a blow-up, with its
+// diagnosis), 4 deposit ended at run.max_time without equilibrium,
+// 5 interrupted by SIGINT/SIGTERM after writing a checkpoint (continue with
+// --resume; a second signal exits at once with 128 + signal), 1 other failure.
 #include "apps/commands.hpp"
 #include "core/deposition.hpp"
+#include "core/signals.hpp"
 #include "geometry/input_error.hpp"
 
 #include <CLI/CLI.hpp>
@@ -27,6 +31,9 @@ int main(int argc, char** argv) {
   } catch (const sg::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
+  } catch (const sg::RunInterrupted& e) {
+    std::fprintf(stderr, "stopped: %s\n", e.what());
+    return 5;
   } catch (const sg::SimulationError& e) {
     std::fprintf(stderr, "error: simulation stopped: %s\n", e.what());
     return 3;

@@ -4,6 +4,8 @@ add_library(softgrain_core
   deposition.cpp oedometer.cpp
   measurements.cpp
   snapshot.cpp
+  h5io.cpp checkpoint.cpp
+  blowup.cpp signals.cpp
   run_output.cpp
   state_hash.cpp
 )

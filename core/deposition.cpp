@@ -1,7 +1,10 @@
 #include "core/deposition.hpp"
 
+#include "core/blowup.hpp"
+#include "core/checkpoint.hpp"
 #include "core/config.hpp"
 #include "core/run_output.hpp"
+#include "core/signals.hpp"
 #include "core/snapshot.hpp"
 #include "core/state_hash.hpp"
 #include "geometry/shape_io.hpp"
@@ -12,6 +15,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -54,6 +59,7 @@ DepositionConfig read_deposition_config(const std::string& path) {
     c.output_interval = t.number("output_interval", c.output_interval, Range::positive);
     c.snapshot_interval = t.number("snapshot_interval", c.snapshot_interval, Range::non_negative);
     c.check_interval = t.number("check_interval", c.check_interval, Range::positive);
+    c.checkpoint_interval = t.number("checkpoint_interval", c.checkpoint_interval, Range::non_negative);
     t.finish();
   }
   {
@@ -124,6 +130,7 @@ DepositionConfig read_deposition_config(const std::string& path) {
   {
     ConfigTable t = root.table("safety");
     c.max_depth_fraction = t.number("max_depth_fraction", c.max_depth_fraction, Range::positive);
+    c.energy_gain = t.number("energy_gain", c.energy_gain, Range::positive);
     t.finish();
   }
   root.finish();
@@ -137,7 +144,8 @@ std::string to_toml(const DepositionConfig& c) {
     << "# source: " << c.source << "\n\n"
     << "[run]\nseed = " << c.seed << "\nmax_time = " << c.max_time << "  # s\noutput_interval = "
     << c.output_interval << "  # s\nsnapshot_interval = " << c.snapshot_interval
-    << "  # s\ncheck_interval = " << c.check_interval << "  # s\n\n"
+    << "  # s\ncheck_interval = " << c.check_interval << "  # s\ncheckpoint_interval = "
+    << c.checkpoint_interval << "  # s\n\n"
     << "[box]\nwidth = " << c.box_width << "  # m\nheight = " << c.box_height << "  # m\n\n"
     << "[grains]\ncount = " << c.count << "\nshapes = [";
   const std::vector<std::string> shapes = c.shapes.empty() ? default_shape_files() : c.shapes;
@@ -157,7 +165,7 @@ std::string to_toml(const DepositionConfig& c) {
     << "[time]\nsafety = " << c.dt_safety << "\ndt = " << c.dt << "  # s, 0 = from the stable bound\n\n"
     << "[equilibrium]\nkinetic_ratio = " << c.kinetic_ratio << "\nunbalanced_ratio = "
     << c.unbalanced_ratio << "\nmin_time = " << c.min_time << "  # s\n\n"
-    << "[safety]\nmax_depth_fraction = " << c.max_depth_fraction << "\n";
+    << "[safety]\nmax_depth_fraction = " << c.max_depth_fraction << "\nenergy_gain = " << c.energy_gain << "\n";
   return o.str();
 }
 
@@ -274,32 +282,6 @@ Monitor equilibrium_measures(const World& w, double scale) {
   return mo;
 }
 
-void check_blow_up(const World& w, const DepositionConfig& c, double& max_depth_run) {
-  const Bodies& b = w.bodies();
-  max_depth_run = std::max(max_depth_run, w.stats().max_depth);
-  std::ostringstream why;
-  why.precision(6);
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    if (!std::isfinite(b.x[i].x()) || !std::isfinite(b.x[i].y()) || !std::isfinite(b.theta[i])) {
-      why << "body " << i << " has a non-finite position";
-      break;
-    }
-    const Vec2 x = b.x[i];
-    if (x.x() < -c.diameter || x.x() > c.box_width + c.diameter || x.y() < -c.diameter) {
-      why << "body " << i << " left the box at (" << x.x() << ", " << x.y() << ") m";
-      break;
-    }
-  }
-  if (why.str().empty() && w.stats().max_depth > c.max_depth_fraction * c.diameter)
-    why << "penetration " << w.stats().max_depth << " m exceeds safety.max_depth_fraction * d = "
-        << c.max_depth_fraction * c.diameter << " m";
-  if (why.str().empty()) return;
-  why << " at step " << w.step_count() << " (t = " << w.time() << " s, dt = " << w.dt()
-      << " s, stable bound " << w.stable_dt_bound()
-      << " s); lower time.safety, or raise contact.kn relative to the loads";
-  throw SimulationError(why.str());
-}
-
 std::string timeseries_header() {
   return "time_s,step,kinetic_J,gravity_J,stored_J,elastic_J,damping_J,friction_J,wall_work_J,"
          "energy_residual_J,kinetic_ratio,unbalanced_ratio,contacts,z,max_depth_m,void_ratio_hull\n";
@@ -344,79 +326,119 @@ Json profile_json(const Profile& p) {
   return j;
 }
 
-DepositionResult run_deposition(const DepositionConfig& c, const RunOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  World w = build_deposition(c);  // all input errors before anything is written
-  RunDirectory dir(o.out_dir, o.force);
-  dir.write("config.toml", to_toml(c));
+namespace {
+// Out of line: GCC 12 warns (-Wrestrict, a false positive) about
+// InputError's message building when it is inlined at a throw.
+[[noreturn]] [[gnu::noinline]] void input_error(const std::string& file, const std::string& key, const std::string& what) {
+  throw InputError(file, 0, key, what);
+}
+
+// The loop state of a deposition: what a checkpoint carries besides the World.
+struct Progress {
+  double next_out = 0, next_check = 0, next_snap = 0, next_checkpoint = 0;  // [s] simulated
+  double g_start = 0;        // [J/m] potential energy at step 1 (energies refer to step 0)
+  double max_depth_run = 0;  // [m]
+  int snaps = 0;             // snapshots written
+  bool equilibrium = false;
+  double wall_seconds = 0;   // [s] wall clock of the earlier sessions
+  std::string series;        // timeseries.csv so far
+};
+
+ProtocolState to_state(const Progress& p, const std::string& config) {
+  ProtocolState s;
+  s.protocol = "deposit";
+  s.config = config;
+  s.timeseries = p.series;
+  s.values = {{"next_output_time", p.next_out}, {"next_check_time", p.next_check},
+              {"next_snapshot_time", p.next_snap}, {"next_checkpoint_time", p.next_checkpoint},
+              {"gravity_energy_step1", p.g_start}, {"max_depth_run", p.max_depth_run},
+              {"snapshots", p.snaps}, {"equilibrium", p.equilibrium ? 1.0 : 0.0},
+              {"wall_seconds", p.wall_seconds}};
+  return s;
+}
+
+Progress from_state(const ProtocolState& s, const std::string& file) {
+  Progress p;
+  try {
+    p.next_out = s.value("next_output_time");
+    p.next_check = s.value("next_check_time");
+    p.next_snap = s.value("next_snapshot_time");
+    p.next_checkpoint = s.value("next_checkpoint_time");
+    p.g_start = s.value("gravity_energy_step1");
+    p.max_depth_run = s.value("max_depth_run");
+    const double snaps = s.value("snapshots");
+    if (!(snaps >= 0 && snaps < 1e8)) throw std::out_of_range("protocol/snapshots out of range");
+    p.snaps = static_cast<int>(snaps);
+    p.equilibrium = s.value("equilibrium") != 0;
+    p.wall_seconds = s.value("wall_seconds");
+  } catch (const std::out_of_range& e) {
+    input_error(file, "protocol", e.what());
+  }
+  p.series = s.timeseries;
+  return p;
+}
+
+// The configuration without the one line a resume may change (run.max_time).
+std::string fixed_part(const std::string& config) {
+  std::istringstream in(config);
+  std::string out, line;
+  while (std::getline(in, line))
+    if (line.rfind("max_time = ", 0) != 0) out += line + '\n';
+  return out;
+}
+
+// One session of a run: a fresh start or a resumed one.
+struct Session {
+  World& w;
+  const DepositionConfig& c;
+  const RunOptions& o;
+  const RunDirectory& dir;
+  CheckpointStore store;
+  std::string config;  // the effective configuration text, stored in every checkpoint
+  std::chrono::steady_clock::time_point t0;
+  double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+};
+
+std::string save_checkpoint(const Session& s, Progress p) {
+  p.wall_seconds += s.wall();
+  return s.store.save(s.w, to_state(p, s.config));
+}
+
+BlowUpLimits blow_up_limits(const Session& s, double ke_scale, double g_start) {
+  const double d = s.c.diameter;
+  BlowUpLimits l;
+  l.max_depth = s.c.max_depth_fraction * d;
+  l.lo = Vec2(-d, -d);
+  l.hi = Vec2(s.c.box_width + d, INFINITY);
+  l.energy_gain = s.c.energy_gain;
+  l.energy_floor = 1e-3 * ke_scale;  // round-off while almost nothing has fallen yet
+  l.pe_ref = s.w.step_count() >= 1 ? g_start : NAN;
+  return l;
+}
+
+[[noreturn]] void stop_blow_up(const Session& s, const Progress& p, const Diagnosis& d) {
+  s.dir.write("timeseries.csv", p.series);  // what led up to it
+  const std::vector<std::string> kept = s.store.files();
+  throw SimulationError(d.message + "; timeseries.csv written" +
+                        (kept.empty() ? std::string(", no checkpoint yet")
+                                      : "; the last good checkpoint " + kept.front() + " is kept"));
+}
+
+[[noreturn]] void stop_interrupted(const Session& s, const Progress& p) {
+  const std::string path = save_checkpoint(s, p);
+  s.dir.write("timeseries.csv", p.series);
+  std::ostringstream o;
+  o.precision(6);
+  o << "interrupted" << (stop_signal() ? " by signal " + std::to_string(stop_signal()) : std::string())
+    << " at step " << s.w.step_count() << " (t = " << s.w.time() << " s); checkpoint " << path
+    << "; continue with: softgrain deposit --resume " << s.dir.path();
+  throw RunInterrupted(o.str());
+}
+
+void write_summary(const Session& s, const DepositionResult& r, double released) {
+  const World& w = s.w;
+  const DepositionConfig& c = s.c;
   const double d = c.diameter;
-  const bool tty = o.progress && isatty(fileno(stderr));
-  std::string series = timeseries_header();
-  int snaps = 0;
-  write_snapshot(w, dir.file("snapshots/" + snapshot_name(snaps++)));
-  const double ke_scale = kinetic_scale(w, d);
-  double next_out = 0, next_check = c.min_time, next_snap = c.snapshot_interval, g_start = 0;
-  double max_depth_run = 0, last_progress = -1;
-  DepositionResult r;
-  Monitor m;
-  while (w.time() < c.max_time) {
-    try {
-      w.step();
-    } catch (const std::domain_error& e) {  // an inverted soft grain
-      dir.write("timeseries.csv", series);  // what led up to it
-      throw SimulationError(std::string(e.what()) + " (t = " + std::to_string(w.time()) + " s, dt = " +
-                            std::to_string(w.dt()) + " s); refine grains.soft.node_spacing, add " +
-                            "grains.soft.damping, or lower time.safety; timeseries.csv is kept");
-    }
-    if (w.step_count() == 1) g_start = w.energy().gravity;  // energies refer to step 0
-    check_blow_up(w, c, max_depth_run);
-    StageTimer rec(w.profile(), Stage::record);
-    m = equilibrium_measures(w, ke_scale);
-    if (w.time() >= next_out) {
-      series += timeseries_row(w, m, d);
-      next_out += c.output_interval;
-    }
-    if (c.snapshot_interval > 0 && w.time() >= next_snap) {
-      write_snapshot(w, dir.file("snapshots/" + snapshot_name(snaps++)));
-      next_snap += c.snapshot_interval;
-    }
-    if (w.time() >= next_check) {
-      next_check += c.check_interval;
-      if (m.ke_ratio < c.kinetic_ratio && m.ufr < c.unbalanced_ratio) {
-        r.equilibrium = true;
-        break;
-      }
-    }
-    if (tty) {
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (el - last_progress > 0.5) {
-        last_progress = el;
-        std::fprintf(stderr, "\rdeposit: t = %.3f / %.2f s  step %lld  KE ratio %.2e  unbalanced %.3f  ",
-                     w.time(), c.max_time, static_cast<long long>(w.step_count()), m.ke_ratio, m.ufr);
-      }
-    }
-  }
-  if (tty) std::fprintf(stderr, "\n");
-  series += timeseries_row(w, m, d);
-  write_snapshot(w, dir.file("snapshots/" + snapshot_name(snaps++)));
-  write_snapshot(w, dir.file("final.h5"));
-  r.time = w.time();
-  r.steps = w.step_count();
-  r.kinetic_ratio = m.ke_ratio;
-  r.unbalanced_ratio = m.ufr;
-  r.void_ratio = void_ratio(w, d);
-  r.coordination = coordination(w);
-  r.max_depth = w.stats().max_depth;
-  r.max_depth_run = max_depth_run;
-  const double released = g_start - w.energy().gravity;
-  r.energy_residual = released > 0 ? std::abs(w.energy().residual()) / released : 0;
-  r.hash = state_hash(w);
-  for (std::size_t i = 0; i < w.bodies().size(); ++i) {
-    const Vec2 x = w.bodies().x[i];
-    r.outside += x.x() < 0 || x.x() > c.box_width || x.y() < 0 || x.y() > c.box_height;
-  }
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  dir.write("timeseries.csv", series);
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.hash));
   Json eq;
@@ -435,8 +457,8 @@ DepositionResult run_deposition(const DepositionConfig& c, const RunOptions& o) 
   Json z;
   z.num("z", r.coordination.z).integer("contacts", r.coordination.contacts)
       .integer("rattlers", r.coordination.rattlers).str("definition", "Z = 2 Nc / Np, Nc = body pairs in contact");
-  Json s;
-  s.str("command", "deposit").str("softgrain_version", SOFTGRAIN_VERSION).str("config", c.source)
+  Json sum;
+  sum.str("command", "deposit").str("softgrain_version", SOFTGRAIN_VERSION).str("config", c.source)
       .integer("seed", static_cast<std::int64_t>(c.seed)).integer("grains", c.count)
       .num("dt_s", w.dt()).num("dt_stable_bound_s", w.stable_dt_bound()).num("dt_safety", c.dt_safety)
       .integer("steps", r.steps).num("simulated_time_s", r.time).num("wall_clock_s", r.wall_seconds)
@@ -446,8 +468,143 @@ DepositionResult run_deposition(const DepositionConfig& c, const RunOptions& o) 
       .num("max_penetration_during_run_m", r.max_depth_run)
       .integer("grains_outside_box", r.outside).obj("energy", energy_json(w, released))
       .obj("profile_s", profile_json(w.profile())).str("state_hash", hash);
-  dir.write("summary.json", s.dump() + "\n");
+  s.dir.write("summary.json", sum.dump() + "\n");
+}
+
+DepositionResult finish(const Session& s, Progress& pr, const Monitor& m) {
+  World& w = s.w;
+  const DepositionConfig& c = s.c;
+  const RunDirectory& dir = s.dir;
+  const double d = c.diameter;
+  DepositionResult r;
+  r.equilibrium = pr.equilibrium;
+  pr.series += timeseries_row(w, m, d);
+  write_snapshot(w, dir.file("snapshots/" + snapshot_name(pr.snaps++)));
+  write_snapshot(w, dir.file("final.h5"));
+  save_checkpoint(s, pr);  // a longer run.max_time can continue from here
+  r.time = w.time();
+  r.steps = w.step_count();
+  r.kinetic_ratio = m.ke_ratio;
+  r.unbalanced_ratio = m.ufr;
+  r.void_ratio = void_ratio(w, d);
+  r.coordination = coordination(w);
+  r.max_depth = w.stats().max_depth;
+  r.max_depth_run = pr.max_depth_run;
+  const double released = pr.g_start - w.energy().gravity;
+  r.energy_residual = released > 0 ? std::abs(w.energy().residual()) / released : 0;
+  r.hash = state_hash(w);
+  for (std::size_t i = 0; i < w.bodies().size(); ++i) {
+    const Vec2 x = w.bodies().x[i];
+    r.outside += x.x() < 0 || x.x() > c.box_width || x.y() < 0 || x.y() > c.box_height;
+  }
+  r.wall_seconds = pr.wall_seconds + s.wall();
+  dir.write("timeseries.csv", pr.series);
+  write_summary(s, r, released);
   return r;
+}
+
+void print_progress(const Session& s, const Monitor& m, double& last) {
+  const double el = s.wall();
+  if (el - last <= 0.5) return;
+  last = el;
+  std::fprintf(stderr, "\rdeposit: t = %.3f / %.2f s  step %lld  KE ratio %.2e  unbalanced %.3f  ", s.w.time(),
+               s.c.max_time, static_cast<long long>(s.w.step_count()), m.ke_ratio, m.ufr);
+}
+
+// The step loop from wherever the World stands to equilibrium or max_time.
+DepositionResult run_loop(Session& s, Progress pr) {
+  World& w = s.w;
+  const DepositionConfig& c = s.c;
+  const double d = c.diameter;
+  const bool tty = s.o.progress && isatty(fileno(stderr));
+  const double ke_scale = kinetic_scale(w, d);
+  double last_progress = -1;
+  Monitor m = equilibrium_measures(w, ke_scale);
+  while (!pr.equilibrium && w.time() < c.max_time) {
+    try {
+      w.step();
+    } catch (const std::domain_error& e) {  // an inverted soft grain
+      stop_blow_up(s, pr, diagnose_inverted(w, e.what()));
+    }
+    if (w.step_count() == 1) pr.g_start = w.energy().gravity;  // energies refer to step 0
+    pr.max_depth_run = std::max(pr.max_depth_run, w.stats().max_depth);
+    if (const Diagnosis dg = diagnose(w, blow_up_limits(s, ke_scale, pr.g_start))) stop_blow_up(s, pr, dg);
+    StageTimer rec(w.profile(), Stage::record);
+    m = equilibrium_measures(w, ke_scale);
+    if (w.time() >= pr.next_out) {
+      pr.series += timeseries_row(w, m, d);
+      pr.next_out += c.output_interval;
+    }
+    if (c.snapshot_interval > 0 && w.time() >= pr.next_snap) {
+      write_snapshot(w, s.dir.file("snapshots/" + snapshot_name(pr.snaps++)));
+      pr.next_snap += c.snapshot_interval;
+    }
+    if (w.time() >= pr.next_check) {
+      pr.next_check += c.check_interval;
+      if (m.ke_ratio < c.kinetic_ratio && m.ufr < c.unbalanced_ratio) {
+        pr.equilibrium = true;
+        break;
+      }
+    }
+    if (c.checkpoint_interval > 0 && w.time() >= pr.next_checkpoint) {
+      save_checkpoint(s, pr);
+      pr.next_checkpoint += c.checkpoint_interval;
+    }
+    // A stop request ends the run here unless it is about to end anyway.
+    const bool hook = s.o.stop_after_steps > 0 && w.step_count() >= s.o.stop_after_steps;
+    if ((stop_requested() || hook) && w.time() < c.max_time) stop_interrupted(s, pr);
+    if (tty) print_progress(s, m, last_progress);
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  return finish(s, pr, m);
+}
+}  // namespace
+
+DepositionResult run_deposition(const DepositionConfig& c, const RunOptions& o) {
+  if (o.resume) return resume_deposition(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  World w = build_deposition(c);  // all input errors before anything is written
+  RunDirectory dir(o.out_dir, o.force);
+  const std::string config = to_toml(c);
+  dir.write("config.toml", config);
+  Session s{w, c, o, dir, CheckpointStore(dir.file("checkpoints")), config, t0};
+  Progress pr;
+  pr.series = timeseries_header();
+  pr.next_check = c.min_time;
+  pr.next_snap = c.snapshot_interval;
+  pr.next_checkpoint = c.checkpoint_interval;
+  write_snapshot(w, dir.file("snapshots/" + snapshot_name(pr.snaps++)));
+  return run_loop(s, pr);
+}
+
+DepositionResult resume_deposition(const RunOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::error_code ec;
+  if (!fs::is_directory(o.out_dir, ec)) input_error(o.out_dir, "", "no such run directory to resume");
+  const std::string cfg = o.out_dir + "/config.toml";
+  if (!fs::is_regular_file(cfg, ec)) input_error(o.out_dir, "", "no config.toml: not a deposit run directory");
+  const DepositionConfig c = read_deposition_config(cfg);
+  World w = build_deposition(c);
+  RunDirectory dir(o.out_dir, true);
+  CheckpointStore store(dir.file("checkpoints"));
+  std::vector<std::string> rejected;
+  const auto [path, state] = store.restore_latest(w, rejected);
+  for (const std::string& why : rejected)
+    std::fprintf(stderr, "warning: checkpoint rejected: %s; using an older one\n", why.c_str());
+  std::ifstream in(cfg, std::ios::binary);
+  const std::string config((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (state.protocol != "deposit") input_error(path, "protocol", "a " + state.protocol + " checkpoint, not a deposit one");
+  if (fixed_part(state.config) != fixed_part(config))
+    input_error(cfg, "", "differs from the configuration of checkpoint " + path +
+                                     " (only run.max_time may change for an exact continuation)");
+  const Progress pr = from_state(state, path);
+  if (pr.equilibrium)
+    input_error(o.out_dir, "", "the run already reached equilibrium at t = " + std::to_string(w.time()) + " s: nothing to resume");
+  if (w.time() >= c.max_time)
+    input_error(cfg, "run.max_time", "the run already reached t = " + std::to_string(w.time()) +
+                                                 " s; raise run.max_time in config.toml to extend it");
+  Session s{w, c, o, dir, std::move(store), config, t0};
+  return run_loop(s, pr);
 }
 
 }  // namespace sg

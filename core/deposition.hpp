@@ -22,6 +22,7 @@ struct DepositionConfig {
   double output_interval = 0.01;    // [s] between timeseries rows
   double snapshot_interval = 0.0;   // [s] between snapshots; 0: first and last only
   double check_interval = 0.02;     // [s] between equilibrium checks
+  double checkpoint_interval = 0.25; // [s] simulated, between checkpoints; 0: at the end (and on a stop) only
   // [box]
   double box_width = 0.8;           // [m]
   double box_height = 1.6;          // [m] side wall height
@@ -53,6 +54,7 @@ struct DepositionConfig {
   double min_time = 0.2;            // [s]
   // [safety]
   double max_depth_fraction = 0.05; // [-] stop if a penetration exceeds this * d
+  double energy_gain = 0.5;         // [-] stop if the energy balance gains this x the energy put in
 };
 
 DepositionConfig read_deposition_config(const std::string& path);  // InputError
@@ -82,11 +84,17 @@ struct RunOptions {
   std::string out_dir;
   bool force = false;
   bool progress = true;  // a progress line on stderr when it is a terminal
+  bool resume = false;   // continue out_dir from its newest good checkpoint (the config is its config.toml)
+  std::int64_t stop_after_steps = 0;  // > 0: stop as on SIGTERM once this step is done (tests)
 };
 
 // Runs and writes the run directory (config.toml, timeseries.csv,
-// summary.json, snapshots/). Throws InputError or SimulationError.
+// summary.json, snapshots/, checkpoints/). Throws InputError,
+// SimulationError (blow-up, with its diagnosis) or RunInterrupted (a stop
+// signal: a checkpoint was written). With o.resume, c is not used.
 DepositionResult run_deposition(const DepositionConfig& c, const RunOptions& o);
+// Continues the run in o.out_dir exactly as if it had not stopped.
+DepositionResult resume_deposition(const RunOptions& o);
 
 // Seconds per stage of the step, for summary.json.
 Json profile_json(const Profile& p);

@@ -133,7 +133,7 @@ void World::initialise() {
   }
   margin_ = settings_.verlet_margin > 0 ? settings_.verlet_margin : 0.15 * (std::isfinite(rmin) ? rmin : 0.01);
   if (settings_.disk_contact_length <= 0) settings_.disk_contact_length = settings_.node_spacing;
-  dt_bound_ = compute_stable_dt();
+  dt_bound_ = compute_stable_dt(dt_limit_);
   if (settings_.dt > 0) {
     if (settings_.dt > dt_bound_)
       throw std::invalid_argument("time.dt = " + std::to_string(settings_.dt) +
@@ -155,8 +155,9 @@ void World::initialise() {
 // of two equal bodies. Dashpots lower the critical step of the explicit
 // scheme to 2/omega (sqrt(1 + zeta^2) - zeta). The bound is rigorous for the
 // linear penalty model, so the safety factor only covers nonlinearity.
-double World::compute_stable_dt() const {
+double World::compute_stable_dt(DtLimit& lim) const {
   double best = INFINITY;
+  lim = DtLimit{};
   const std::size_t nm = materials_.size();
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     if (soft_of_[i] >= 0) continue;  // soft_stable_dt
@@ -173,9 +174,13 @@ double World::compute_stable_dt() const {
     const double r = s.bound_radius;
     const double w2 = 2 * k * len * (1 / bodies_.mass[i] + r * r / bodies_.inertia[i]);
     if (w2 <= 0) continue;
-    best = std::min(best, 2 / std::sqrt(w2) * (std::sqrt(1 + zeta * zeta) - zeta));
+    const double dt = 2 / std::sqrt(w2) * (std::sqrt(1 + zeta * zeta) - zeta);
+    if (dt < best) lim = {static_cast<int>(i), k, bodies_.mass[i], std::sqrt(w2)};
+    best = std::min(best, dt);
   }
-  best = std::min(best, soft_stable_dt());
+  DtLimit soft_lim;
+  const double soft_dt = soft_stable_dt(soft_lim);
+  if (soft_dt < best) best = soft_dt, lim = soft_lim;
   if (!std::isfinite(best)) best = 1e-4;  // no contacts possible: free flight
   return best;
 }
@@ -191,6 +196,24 @@ void World::step() {
   control();
   time_ += dt_;
   ++step_;
+}
+
+WorldHistory World::history() const {
+  return {step_, time_, energy_, pairs_, ref_x_, ref_theta_, ref_box_, ref_wall_};
+}
+
+void World::restore(WorldHistory h) {
+  if (!initialised_) initialise();
+  step_ = h.step;
+  time_ = h.time;
+  energy_ = h.energy;
+  pairs_ = std::move(h.pairs);
+  for (PairState& p : pairs_) p.points.clear();
+  ref_x_ = std::move(h.ref_x);
+  ref_theta_ = std::move(h.ref_theta);
+  ref_box_ = std::move(h.ref_box);
+  ref_wall_ = std::move(h.ref_wall);
+  update_ring_velocities();  // soft ring velocities v_{n-1/2} from the restored nodes
 }
 
 void World::detect_contacts() {

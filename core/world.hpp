@@ -111,6 +111,31 @@ struct StepStats {
   double max_speed = 0;          // [m/s]
 };
 
+// The body whose contact stiffness and mass set the stable step (what a
+// blow-up diagnosis names: raise its mass, lower the stiffness or the safety).
+struct DtLimit {
+  int body = -1;          // -1: no contacts possible (free flight)
+  double k = 0;           // [Pa/m] largest penalty stiffness acting on it
+  double mass = 0;        // [kg/m] its mass (soft grains: the whole grain)
+  double omega = 0;       // [rad/s] the highest frequency bound of that body
+};
+
+// Everything step() reads that the setup does not rebuild: a checkpoint
+// (core/checkpoint.hpp) saves it with the bodies, soft nodes and walls, and
+// World::restore() puts it back so that a resumed run continues bit for bit.
+// The broad-phase reference poses are part of it: when the candidate list
+// is rebuilt decides which tangential springs survive.
+struct WorldHistory {
+  std::int64_t step = 0;
+  double time = 0;                  // [s]
+  EnergyBalance energy;             // cumulative terms and the step-0 total
+  std::vector<PairState> pairs;     // candidate pairs with their springs (points are recomputed)
+  std::vector<Vec2> ref_x;          // [m] broad-phase reference positions
+  std::vector<double> ref_theta;    // [rad]
+  std::vector<Aabb> ref_box;        // [m]
+  std::vector<Vec2> ref_wall;       // [m]
+};
+
 struct WorldSettings {
   Vec2 gravity{0, -9.81};          // [m/s^2]
   double dt_safety = 0.8;          // [-] fraction of the stable-step bound used
@@ -168,6 +193,11 @@ class World {
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
   double stable_dt_bound() const { return dt_bound_; }
+  const DtLimit& dt_limit() const { return dt_limit_; }
+  // Checkpoints: the history to save, and putting it back after bodies(),
+  // soft() and walls() hold the saved state (refreshes derived velocities).
+  WorldHistory history() const;
+  void restore(WorldHistory h);
   // World positions of body i's contour nodes (valid after a step).
   const Vec2* nodes(int i) const { return &node_world_[node_start_[i]]; }
   int node_count(int i) const { return node_start_[i + 1] - node_start_[i]; }
@@ -196,8 +226,8 @@ class World {
   void rebuild_candidates();
   bool needs_rebuild() const;
   BodyGeom geom_of(int i) const;
-  double compute_stable_dt() const;
-  double soft_stable_dt() const;
+  double compute_stable_dt(DtLimit& lim) const;
+  double soft_stable_dt(DtLimit& lim) const;
   // world_soft.cpp
   void update_soft_contours();
   void soft_internal_forces();
@@ -235,6 +265,7 @@ class World {
   double margin_ = 0;
   double wall_reach_ = 0;  // [m] deepest wall penetration detected
   double dt_ = 0, dt_bound_ = 0, time_ = 0;
+  DtLimit dt_limit_;
   std::int64_t step_ = 0;
   bool initialised_ = false;
   EnergyBalance energy_;

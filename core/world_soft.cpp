@@ -272,7 +272,7 @@ void World::summarise_soft(int k) {
 // counted four times (both passes, and a partner moving against it), over
 // the mass scaling; damping by the local contact ratio (see the top) plus
 // the internal damping alpha / (2 w).
-double World::soft_stable_dt() const {
+double World::soft_stable_dt(DtLimit& lim) const {
   double best = INFINITY;
   const std::size_t nm = materials_.size();
   for (std::size_t k = 0; k < soft_.size(); ++k) {
@@ -288,7 +288,9 @@ double World::soft_stable_dt() const {
     const double w2 = (w_int * w_int + 4 * m.contact_eigen_bound(kmax)) / settings_.mass_scaling;
     const double w = std::sqrt(w2);
     const double z = std::sqrt(2.0) * zeta + settings_.soft_damping / (2 * w);
-    best = std::min(best, 2 / w * (std::sqrt(1 + z * z) - z));
+    const double dt = 2 / w * (std::sqrt(1 + z * z) - z);
+    if (dt < best) lim = {i, kmax, bodies_.mass[i], w};
+    best = std::min(best, dt);
   }
   return best;
 }

@@ -1,0 +1,63 @@
+#pragma once
+// Checkpoints, schema "softgrain-checkpoint" version 1 (docs/checkpoints.md):
+// everything a run needs to continue bit for bit, i.e. the World's dynamic
+// state (bodies, soft nodes, walls, energy accumulators, step and time, the
+// broad-phase candidates with their tangential springs) and the protocol's
+// loop state (next output times, counters, the time series so far).
+//
+// The static part (shapes, materials, EFG models, contact table) is not
+// stored: it is rebuilt from the run's config.toml, and the checkpoint is
+// checked against it (body kinds and shapes, node counts, dt, config text).
+// No random numbers are drawn after the setup, so the seed alone restores
+// the random state.
+//
+// Files are written to NAME.tmp, flushed and renamed; a run keeps the newest
+// two, so a checkpoint cut short by a kill or a full disk never replaces
+// the last complete one. Reading treats the file as hostile and rejects it
+// (InputError) unless the restored state hashes to the value stored with it.
+#include "core/world.hpp"
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sg {
+
+constexpr int checkpoint_schema_version = 1;
+
+// What the protocol (deposition, oedometer) keeps across a restart.
+struct ProtocolState {
+  std::string protocol;    // "deposit"
+  std::string config;      // effective configuration the run started from (config.toml)
+  std::vector<std::pair<std::string, double>> values;  // loop state by name (counters exact as doubles)
+  std::string timeseries;  // timeseries.csv up to this step
+  double value(const std::string& name) const;          // std::out_of_range if missing
+  void set(const std::string& name, double v);
+};
+
+void write_checkpoint(const World& w, const ProtocolState& p, const std::string& path);
+
+// Restores the checkpoint into w, which was built from the run's config
+// (the same bodies in the same order). On any problem w is left unchanged
+// and InputError says what is wrong with the file.
+ProtocolState read_checkpoint(const std::string& path, World& w);
+
+// The checkpoints of one run: DIR/step_<12-digit step>.h5, newest two kept.
+class CheckpointStore {
+ public:
+  explicit CheckpointStore(std::string dir);
+  // Writes the checkpoint of the current step, then removes all but the
+  // newest two. Returns its path.
+  std::string save(const World& w, const ProtocolState& p) const;
+  std::vector<std::string> files() const;  // newest first
+  // Restores the newest checkpoint that reads back whole; the reasons for
+  // rejecting newer ones are appended to `rejected`. InputError if none.
+  std::pair<std::string, ProtocolState> restore_latest(World& w, std::vector<std::string>& rejected) const;
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+};
+
+}  // namespace sg
