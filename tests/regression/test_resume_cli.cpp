@@ -1,0 +1,143 @@
+// Issue 9 on the command line: SIGTERM in the middle of a deposition writes a
+// checkpoint and exits 5, and `deposit --resume` then reaches the same final
+// state (hash, time series) as the run that was never interrupted; a second
+// signal exits at once and the resume still works from the checkpoint before.
+#include "core/checkpoint.hpp"
+#include "support/cli.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+extern char** environ;
+
+namespace {
+namespace fs = std::filesystem;
+using sg::test::run_cli;
+
+// ctest runs the tests side by side: every file is named after its test.
+std::string tmp(const std::string& name) {
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  return sg::test::temp_file("softgrain_resume_cli", test + "_" + name);
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string hash_of(const std::string& dir) {
+  const std::string s = slurp(dir + "/summary.json");
+  const std::size_t k = s.find("\"state_hash\"");
+  return k == std::string::npos ? "" : s.substr(k, 40);
+}
+
+// 30 grains for 1 s (~33000 steps, ~2 s), a checkpoint every 0.02 s.
+std::string config() {
+  const std::string path = tmp("run.toml");
+  std::ofstream(path) << "[run]\nseed = 5\nmax_time = 1.0\ncheckpoint_interval = 0.02\n"
+                         "[box]\nwidth = 0.4\nheight = 0.6\n[grains]\ncount = 30\ndisk_fraction = 0.2\n";
+  return path;
+}
+
+// softgrain deposit CONFIG -o DIR -q in the background, output to DIR.log.
+pid_t spawn_deposit(const std::string& cfg, const std::string& dir) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  const std::string log = dir + ".log";
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  std::vector<std::string> args = {SOFTGRAIN_BINARY, "deposit", cfg, "-o", dir, "-q"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  EXPECT_EQ(posix_spawn(&pid, SOFTGRAIN_BINARY, &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+
+// Waits (no deadline asserted) until the run has written its first checkpoint.
+bool wait_for_checkpoint(const std::string& dir, pid_t pid) {
+  for (;;) {
+    if (!sg::CheckpointStore(dir + "/checkpoints").files().empty()) return true;
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;  // ended before: cannot interrupt it
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+}
+
+struct Reference {
+  int code;
+  std::string hash, series;
+};
+
+const Reference& reference() {
+  static const Reference r = [] {
+    const std::string dir = tmp("straight");
+    fs::remove_all(dir);
+    const sg::test::CliResult c = run_cli("deposit " + config() + " -o " + dir + " -q");
+    return Reference{c.code, hash_of(dir), slurp(dir + "/timeseries.csv")};
+  }();
+  return r;
+}
+
+void expect_resume_matches(const std::string& dir) {
+  const sg::test::CliResult r = run_cli("deposit --resume " + dir + " -q");
+  EXPECT_EQ(r.code, reference().code) << r.out;
+  EXPECT_FALSE(reference().hash.empty());
+  EXPECT_EQ(hash_of(dir), reference().hash);
+  EXPECT_TRUE(slurp(dir + "/timeseries.csv") == reference().series) << "timeseries.csv differs";
+}
+
+TEST(ResumeCli, SigtermThenResumeEqualsTheUninterruptedRun) {
+  ASSERT_TRUE(reference().code == 0 || reference().code == 4);
+  const std::string dir = tmp("term");
+  fs::remove_all(dir);
+  const pid_t pid = spawn_deposit(config(), dir);
+  ASSERT_TRUE(wait_for_checkpoint(dir, pid)) << "the run ended before it could be interrupted";
+  kill(pid, SIGTERM);
+  EXPECT_EQ(wait_exit(pid), 5) << slurp(dir + ".log");
+  const std::string log = slurp(dir + ".log");
+  EXPECT_EQ(log.rfind("stopped: interrupted by signal 15 at step ", 0), 0u) << log;
+  EXPECT_NE(log.find("--resume " + dir), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(dir + "/timeseries.csv"));
+  EXPECT_FALSE(fs::exists(dir + "/summary.json")) << "an interrupted run has no summary yet";
+  expect_resume_matches(dir);
+}
+
+// SIGINT then SIGTERM: the second one ends the process at once (128 + 15 or
+// 128 + 2, whichever the kernel delivers second), possibly in the middle of
+// a checkpoint; the resume uses the newest complete one.
+TEST(ResumeCli, ASecondSignalExitsAtOnceAndTheRunStillResumes) {
+  ASSERT_TRUE(reference().code == 0 || reference().code == 4);
+  const std::string dir = tmp("twice");
+  fs::remove_all(dir);
+  const pid_t pid = spawn_deposit(config(), dir);
+  ASSERT_TRUE(wait_for_checkpoint(dir, pid)) << "the run ended before it could be interrupted";
+  kill(pid, SIGINT);
+  kill(pid, SIGTERM);
+  const int code = wait_exit(pid);
+  EXPECT_TRUE(code == 128 + SIGTERM || code == 128 + SIGINT) << code << ": " << slurp(dir + ".log");
+  expect_resume_matches(dir);
+}
+
+}  // namespace
