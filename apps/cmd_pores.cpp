@@ -118,8 +118,26 @@ void load_snapshot(Source& s) {
   }
 }
 
+// libpng and libtiff print their own complaints about a damaged file on
+// stderr; the user gets our one error line instead.
+cv::Mat read_image_quietly(const std::string& path) {
+  std::fflush(stderr);
+  const int saved = dup(2);
+  FILE* null = std::fopen("/dev/null", "w");
+  if (saved >= 0 && null) dup2(fileno(null), 2);
+  cv::Mat im;
+  try {
+    im = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    im = cv::Mat();
+  }
+  if (saved >= 0) dup2(saved, 2), close(saved);
+  if (null) std::fclose(null);
+  return im;
+}
+
 void load_image(Source& s) {
-  cv::Mat im = cv::imread(s.path, cv::IMREAD_UNCHANGED);
+  cv::Mat im = read_image_quietly(s.path);
   if (im.empty()) throw InputError(s.path, 0, "", "cannot read the image (PNG or TIFF expected)");
   if (im.channels() == 3) cv::cvtColor(im, im, cv::COLOR_BGR2GRAY);
   else if (im.channels() == 4) cv::cvtColor(im, im, cv::COLOR_BGRA2GRAY);

@@ -106,9 +106,20 @@ void ConfigTable::finish() const {
   }
 }
 
+namespace {
+// Out of line: GCC 12 warns (-Wrestrict, a false positive) when InputError's
+// message building is inlined here.
+[[noreturn]] [[gnu::noinline]] void not_a_file(const std::string& path) {
+  throw InputError(path, 0, "", "is a directory, not a config file");
+}
+}  // namespace
+
 ConfigFile::ConfigFile(const std::string& path) : path_(path) {
+  std::error_code ec;
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open file");
+  // A directory opens, and reads as an empty config: all defaults.
+  if (std::filesystem::is_directory(path, ec)) not_a_file(path);
   std::stringstream ss;
   ss << in.rdbuf();
   try {

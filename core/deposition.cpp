@@ -70,7 +70,10 @@ DepositionConfig read_deposition_config(const std::string& path) {
   }
   {
     ConfigTable t = root.table("grains");
-    c.count = static_cast<int>(t.integer("count", c.count, 1));
+    // The cap keeps a typo (or a hostile file) from asking for terabytes.
+    const std::int64_t count = t.integer("count", c.count, 1);
+    if (count > 1'000'000) t.fail("count", "must be <= 1000000, got " + std::to_string(count));
+    c.count = static_cast<int>(count);
     const fs::path base = fs::path(path).parent_path();
     for (const std::string& s : t.strings("shapes", {})) {
       const fs::path p = fs::path(s).is_absolute() ? fs::path(s) : base / s;
