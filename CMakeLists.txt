@@ -12,6 +12,7 @@ endif()
 
 option(SOFTGRAIN_BUILD_TESTS "Build the test suite" ON)
 option(SOFTGRAIN_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
+option(SOFTGRAIN_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; tests/fuzz/run.sh)" OFF)
 
 # All dependencies are Debian packages (see Makefile: deps).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -42,4 +43,7 @@ if(SOFTGRAIN_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(SOFTGRAIN_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
