@@ -104,7 +104,13 @@ void write_broad_phase(const WorldHistory& h, hid_t file) {
 
 void write_protocol(const ProtocolState& p, hid_t file) {
   Id g(h5::create_group(file, "protocol"), H5Gclose);
-  for (const auto& [k, v] : p.values) h5::attr(g, k.c_str(), v);
+  // Names and values as datasets, not attributes: iterating the attributes
+  // of a damaged file crashes inside HDF5 1.10 (found by fuzz_checkpoint).
+  std::string names;
+  std::vector<double> values;
+  for (const auto& [k, v] : p.values) names += k + '\n', values.push_back(v);
+  h5::put_text(g, "names", names);
+  h5::put(g, "values", values);
   h5::put_text(g, "config", p.config);
   h5::put_text(g, "timeseries", p.timeseries);
 }
@@ -269,10 +275,15 @@ WorldHistory read_history(hid_t file, const std::string& f, const World& w) {
 ProtocolState read_protocol(hid_t file, const std::string& f) {
   ProtocolState p;
   p.protocol = h5::get_attr_str(file, "protocol", f);
-  need(H5Lexists(file, "protocol", H5P_DEFAULT) > 0, f, "protocol", "missing group");
-  Id g(H5Gopen2(file, "protocol", H5P_DEFAULT), H5Gclose);
-  need(g >= 0, f, "protocol", "not a group");
-  p.values = h5::get_number_attrs(g, f);
+  const std::string names = h5::get_text(file, "protocol/names", f);
+  std::vector<std::string> keys;
+  for (std::size_t a = 0, b; a < names.size(); a = b + 1) {
+    b = names.find('\n', a);
+    need(b != std::string::npos, f, "protocol/names", "not newline-terminated names");
+    keys.push_back(names.substr(a, b - a));
+  }
+  const std::vector<double> values = h5::get<double>(file, "protocol/values", f, static_cast<long>(keys.size()));
+  for (std::size_t k = 0; k < keys.size(); ++k) p.values.emplace_back(keys[k], values[k]);
   p.config = h5::get_text(file, "protocol/config", f);
   p.timeseries = h5::get_text(file, "protocol/timeseries", f);
   return p;

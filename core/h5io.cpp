@@ -160,34 +160,4 @@ std::string get_attr_str(hid_t loc, const char* name, const std::string& file) {
   return s;
 }
 
-namespace {
-struct AttrList {
-  std::vector<std::pair<std::string, double>> out;
-  bool bad = false;
-};
-herr_t collect(hid_t loc, const char* name, const H5A_info_t*, void* data) {
-  auto* list = static_cast<AttrList*>(data);
-  Id a(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
-  Id t(H5Aget_type(a), H5Tclose);
-  Id space(H5Aget_space(a), H5Sclose);
-  double v = 0;
-  if (H5Tget_class(t) != H5T_FLOAT || H5Sget_simple_extent_npoints(space) != 1 ||
-      H5Aread(a, H5T_NATIVE_DOUBLE, &v) < 0) {
-    list->bad = true;
-    return 1;  // stop
-  }
-  list->out.emplace_back(name, v);
-  return 0;
-}
-}  // namespace
-
-std::vector<std::pair<std::string, double>> get_number_attrs(hid_t group, const std::string& file) {
-  AttrList list;
-  hsize_t idx = 0;
-  if (H5Aiterate2(group, H5_INDEX_NAME, H5_ITER_INC, &idx, collect, &list) < 0)
-    fail(file, "protocol", "cannot list attributes");
-  if (list.bad) fail(file, "protocol", "an attribute is not a float64 scalar");
-  return list.out;
-}
-
 }  // namespace sg::h5

@@ -52,7 +52,5 @@ std::vector<Vec2> get_xy(hid_t loc, const std::string& path, const std::string& 
 std::string get_text(hid_t loc, const std::string& path, const std::string& file);
 template <class T> T get_attr(hid_t loc, const char* name, const std::string& file);
 std::string get_attr_str(hid_t loc, const char* name, const std::string& file);
-// Every attribute of a group, which must all be float scalars, by name.
-std::vector<std::pair<std::string, double>> get_number_attrs(hid_t group, const std::string& file);
 
 }  // namespace sg::h5

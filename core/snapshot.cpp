@@ -1,5 +1,6 @@
 #include "core/snapshot.hpp"
 
+#include "core/h5io.hpp"
 #include "core/run_output.hpp"
 #include "geometry/input_error.hpp"
 
@@ -241,7 +242,13 @@ std::vector<T> get(hid_t file, const std::string& path, const std::string& fname
   H5Sget_simple_extent_dims(space, dims, nullptr);
   if ((cols > 1 && (rank != 2 || dims[1] != static_cast<hsize_t>(cols))) || (cols == 1 && rank != 1))
     throw InputError(fname, 0, path, "unexpected shape");
-  std::vector<T> v(dims[0] * (rank == 2 ? dims[1] : 1));
+  // A damaged header may claim any size: the bytes must be in the file
+  // before memory is set aside for them (fuzz_snapshot found a 17 GB ask).
+  const hsize_t count = dims[0] * (rank == 2 ? dims[1] : 1);
+  Id ftype(H5Dget_type(set), H5Tclose);
+  if (dims[0] > (hsize_t(1) << 40) || count * H5Tget_size(ftype) > H5Dget_storage_size(set))
+    h5::fail(fname, path, "truncated or damaged dataset");  // out of line: GCC 12 -Wrestrict
+  std::vector<T> v(count);
   if (!v.empty() && H5Dread(set, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     throw InputError(fname, 0, path, "cannot read");
   return v;
