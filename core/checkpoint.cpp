@@ -9,6 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <filesystem>
 #include <stdexcept>
 
@@ -32,6 +35,8 @@ void ProtocolState::set(const std::string& name, double v) {
 }
 
 namespace {
+void need(bool ok, const std::string& file, const std::string& key, const std::string& what);
+
 // --- writing -----------------------------------------------------------------
 void write_bodies(const World& w, hid_t file) {
   Id g(h5::create_group(file, "bodies"), H5Gclose);
@@ -115,8 +120,48 @@ void write_protocol(const ProtocolState& p, hid_t file) {
   h5::put_text(g, "timeseries", p.timeseries);
 }
 
+// The first 512 bytes of a checkpoint are an HDF5 user block (HDF5 and
+// h5py skip it) holding a checksum of the rest of the file. A damaged or
+// cut file is rejected before HDF5 parses it: HDF5 1.10 crashes on some
+// damaged object headers (found by fuzz_snapshot) instead of failing.
+constexpr std::size_t seal_size = 512;
+constexpr const char* seal_tag = "softgrain-checkpoint fnv1a64 ";
+
+std::uint64_t fnv1a(const std::string& bytes, std::size_t from) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = from; i < bytes.size(); ++i) h = (h ^ static_cast<unsigned char>(bytes[i])) * 1099511628211ull;
+  return h;
+}
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void seal(const std::string& path) {
+  char tag[64];
+  std::snprintf(tag, sizeof tag, "%s%016llx\n", seal_tag, static_cast<unsigned long long>(fnv1a(read_all(path), seal_size)));
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(0);
+  f.write(tag, static_cast<std::streamsize>(std::strlen(tag)));
+  f.flush();
+  if (!f) throw std::runtime_error("cannot seal checkpoint " + path + " (disk full?)");
+}
+
+void check_seal(const std::string& path) {
+  const std::string bytes = read_all(path);
+  const std::string tag(seal_tag);
+  need(bytes.size() > seal_size && bytes.compare(0, tag.size(), tag) == 0, path, "",
+       "not a sealed softgrain checkpoint (truncated or damaged)");
+  char want[32];
+  std::snprintf(want, sizeof want, "%016llx", static_cast<unsigned long long>(fnv1a(bytes, seal_size)));
+  need(bytes.compare(tag.size(), 16, want) == 0, path, "", "checksum mismatch (truncated or damaged file)");
+}
+
 void write_file(const World& w, const ProtocolState& p, const std::string& path) {
-  Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+  Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  H5Pset_userblock(fcpl, seal_size);
+  Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose);
   if (file < 0) throw std::runtime_error("cannot create checkpoint " + path);
   h5::attr_str(file, "schema", "softgrain-checkpoint");
   h5::attr<std::int32_t>(file, "schema_version", checkpoint_schema_version);
@@ -304,6 +349,7 @@ void write_checkpoint(const World& w, const ProtocolState& p, const std::string&
   const std::string tmp = path + ".tmp";
   try {
     write_file(w, p, tmp);
+    seal(tmp);
     sync_file(tmp);
   } catch (...) {
     std::remove(tmp.c_str());  // the previous checkpoint stays the newest
@@ -319,6 +365,7 @@ ProtocolState read_checkpoint(const std::string& path, World& w) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become InputError, not HDF5 dumps
   std::error_code ec;
   need(fs::is_regular_file(path, ec), path, "", "no such checkpoint file");
+  check_seal(path);
   need(H5Fis_hdf5(path.c_str()) > 0, path, "", "not an HDF5 file (truncated or damaged)");
   Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   need(file >= 0, path, "", "cannot open (truncated or damaged HDF5 file)");
