@@ -413,6 +413,10 @@ std::pair<std::string, ProtocolState> CheckpointStore::restore_latest(World& w, 
       return {f, read_checkpoint(f, w)};
     } catch (const InputError& e) {
       rejected.push_back(e.what());
+      // Out of the way (kept for inspection): a damaged file with a high
+      // step number must not count as one of the two newest from now on.
+      std::error_code ec;
+      fs::rename(f, f + ".rejected", ec);
     }
   }
   throw InputError(dir_, 0, "", rejected.empty() ? "no checkpoint to resume from"

@@ -52,7 +52,8 @@ class CheckpointStore {
   std::string save(const World& w, const ProtocolState& p) const;
   std::vector<std::string> files() const;  // newest first
   // Restores the newest checkpoint that reads back whole; the reasons for
-  // rejecting newer ones are appended to `rejected`. InputError if none.
+  // rejecting newer ones are appended to `rejected` and those files renamed
+  // to NAME.rejected. InputError if none.
   std::pair<std::string, ProtocolState> restore_latest(World& w, std::vector<std::string>& rejected) const;
   const std::string& dir() const { return dir_; }
 

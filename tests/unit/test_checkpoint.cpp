@@ -139,6 +139,7 @@ TEST(Checkpoint, TruncatedNewestIsRejectedAndTheOlderUsed) {
   World w = build_deposition(c);
   EXPECT_THROW(read_checkpoint(files[0], w), InputError);
   expect_same(resumed(dir), ref);
+  EXPECT_TRUE(fs::exists(files[0] + ".rejected")) << "the damaged file is set aside";
 }
 
 // Every truncation and many single-byte changes of a checkpoint: an
