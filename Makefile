@@ -7,7 +7,7 @@ BUILD := build/release
 JOBS  ?= $(shell nproc)
 DEPS  := cmake g++ make pkg-config libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev \
          libboost-dev libsuitesparse-dev libopencv-dev libtomlplusplus-dev libcli11-dev \
-         libhdf5-dev libgtest-dev libbenchmark-dev
+         libhdf5-dev libgtest-dev libbenchmark-dev python3
 
 .PHONY: deps build demo test bench asan clean
 
@@ -24,8 +24,9 @@ build: deps
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	$(BUILD)/apps/softgrain deposit data/examples/demo.toml -o runs/demo --force
-	@echo "demo results: runs/demo/ (summary.json, timeseries.csv, final.h5, snapshots/)"
+	$(BUILD)/apps/softgrain deposit data/examples/demo.toml -o runs/demo --force --plot
+	$(BUILD)/apps/softgrain render runs/demo/final.h5 -o runs/demo/packing.png --forces --force
+	@echo "demo results: runs/demo/ (packing.png, timeseries.png, summary.json, timeseries.csv, final.h5, snapshots/)"
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

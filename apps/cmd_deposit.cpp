@@ -1,4 +1,5 @@
 #include "apps/commands.hpp"
+#include "apps/run_figures.hpp"
 #include "core/deposition.hpp"
 
 #include <cstdio>
@@ -8,7 +9,7 @@ namespace sg::app {
 namespace {
 struct DepositArgs {
   std::string config, out = "runs/deposit";
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, plot = false;
 } args;
 CLI::App* cmd = nullptr;
 }  // namespace
@@ -20,6 +21,7 @@ void add_deposit(CLI::App& app) {
   cmd->add_option("-o,--output", args.out, "run directory to create")->capture_default_str();
   cmd->add_flag("--force", args.force, "overwrite a non-empty run directory");
   cmd->add_flag("-q,--quiet", args.quiet, "no progress line on stderr");
+  cmd->add_flag("--plot", args.plot, "also write timeseries.png (kinetic energy, void ratio, Z against time)");
 }
 
 int run_deposit() {
@@ -33,7 +35,9 @@ int run_deposit() {
               r.void_ratio.hull, r.void_ratio.window, r.coordination.z, r.max_depth,
               100 * r.max_depth / c.diameter);
   std::printf("  energy balance residual %.3f%% of the gravitational energy released\n", 100 * r.energy_residual);
-  std::printf("results in %s/ (summary.json, timeseries.csv, final.h5, snapshots/)\n", args.out.c_str());
+  if (args.plot) write_png(deposition_figure(args.out + "/timeseries.csv", c.kinetic_ratio), args.out + "/timeseries.png", true);
+  std::printf("results in %s/ (summary.json, timeseries.csv, final.h5, snapshots/%s)\n", args.out.c_str(),
+              args.plot ? ", timeseries.png" : "");
   return r.equilibrium ? 0 : 4;
 }
 
@@ -42,6 +46,8 @@ int run_selected(CLI::App& app) {
   if (app.got_subcommand("shapes")) return run_shapes();
   if (app.got_subcommand("pores")) return run_pores();
   if (app.got_subcommand("oedometer")) return run_oedometer();
+  if (app.got_subcommand("render")) return run_render();
+  if (app.got_subcommand("export-vtk")) return run_export_vtk();
   return 1;
 }
 

@@ -1,4 +1,5 @@
 #include "apps/commands.hpp"
+#include "apps/run_figures.hpp"
 #include "core/oedometer.hpp"
 
 #include <cmath>
@@ -9,7 +10,7 @@ namespace sg::app {
 namespace {
 struct OedometerArgs {
   std::string config, packing, out = "runs/oedometer";
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, plot = false;
 } args;
 }  // namespace
 
@@ -20,6 +21,7 @@ void add_oedometer(CLI::App& app) {
   cmd->add_option("-o,--output", args.out, "run directory to create")->capture_default_str();
   cmd->add_flag("--force", args.force, "overwrite a non-empty run directory");
   cmd->add_flag("-q,--quiet", args.quiet, "no progress line on stderr");
+  cmd->add_flag("--plot", args.plot, "also write timeseries.png (e against log10 sigma_v, K0 and Z against sigma_v)");
 }
 
 int run_oedometer() {
@@ -34,7 +36,9 @@ int run_oedometer() {
   std::printf("  compaction index -de/dlog10(sigma_v) = %.4f over [%.3g, %.3g] Pa (%d points)\n", r.index.slope_log,
               r.index.stress_min, r.index.stress_max, r.index.points);
   std::printf("  largest inertial number %.2e; max penetration %.2e m\n", r.max_inertial, r.max_depth_run);
-  std::printf("results in %s/ (summary.json, timeseries.csv, snapshots/t1.h5, t2.h5)\n", args.out.c_str());
+  if (args.plot) write_png(oedometer_figure(args.out + "/timeseries.csv"), args.out + "/timeseries.png", true);
+  std::printf("results in %s/ (summary.json, timeseries.csv, snapshots/t1.h5, t2.h5%s)\n", args.out.c_str(),
+              args.plot ? ", timeseries.png" : "");
   return 0;
 }
 

@@ -6,10 +6,14 @@ void add_deposit(CLI::App& app);
 void add_shapes(CLI::App& app);
 void add_pores(CLI::App& app);
 void add_oedometer(CLI::App& app);
+void add_render(CLI::App& app);
+void add_export_vtk(CLI::App& app);
 // Runs the subcommand that was parsed; returns the exit code.
 int run_selected(CLI::App& app);
 int run_deposit();
 int run_shapes();
 int run_pores();
 int run_oedometer();
+int run_render();
+int run_export_vtk();
 }  // namespace sg::app

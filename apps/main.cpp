@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   sg::app::add_shapes(app);
   sg::app::add_pores(app);
   sg::app::add_oedometer(app);
+  sg::app::add_render(app);
+  sg::app::add_export_vtk(app);
   try {
     app.parse(argc, argv);
     return sg::app::run_selected(app);

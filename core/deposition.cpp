@@ -4,6 +4,7 @@
 #include "core/run_output.hpp"
 #include "core/snapshot.hpp"
 #include "core/state_hash.hpp"
+#include "core/vtk_output.hpp"
 #include "geometry/shape_io.hpp"
 
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -54,6 +56,7 @@ DepositionConfig read_deposition_config(const std::string& path) {
     c.output_interval = t.number("output_interval", c.output_interval, Range::positive);
     c.snapshot_interval = t.number("snapshot_interval", c.snapshot_interval, Range::non_negative);
     c.check_interval = t.number("check_interval", c.check_interval, Range::positive);
+    c.vtk = t.boolean("vtk", c.vtk);
     t.finish();
   }
   {
@@ -137,7 +140,8 @@ std::string to_toml(const DepositionConfig& c) {
     << "# source: " << c.source << "\n\n"
     << "[run]\nseed = " << c.seed << "\nmax_time = " << c.max_time << "  # s\noutput_interval = "
     << c.output_interval << "  # s\nsnapshot_interval = " << c.snapshot_interval
-    << "  # s\ncheck_interval = " << c.check_interval << "  # s\n\n"
+    << "  # s\ncheck_interval = " << c.check_interval << "  # s\nvtk = " << (c.vtk ? "true" : "false")
+    << "  # also write vtk/*.vtp and vtk/series.pvd (ParaView)\n\n"
     << "[box]\nwidth = " << c.box_width << "  # m\nheight = " << c.box_height << "  # m\n\n"
     << "[grains]\ncount = " << c.count << "\nshapes = [";
   const std::vector<std::string> shapes = c.shapes.empty() ? default_shape_files() : c.shapes;
@@ -353,7 +357,14 @@ DepositionResult run_deposition(const DepositionConfig& c, const RunOptions& o) 
   const bool tty = o.progress && isatty(fileno(stderr));
   std::string series = timeseries_header();
   int snaps = 0;
-  write_snapshot(w, dir.file("snapshots/" + snapshot_name(snaps++)));
+  std::optional<VtkSeries> vtk;  // run.vtk: RUN_DIR/vtk/ beside every snapshot
+  if (c.vtk) vtk.emplace(dir.file("vtk"), soft_models(w));
+  auto snapshot = [&] {
+    const std::string path = dir.file("snapshots/" + snapshot_name(snaps++));
+    write_snapshot(w, path);
+    if (vtk) vtk->add(path);
+  };
+  snapshot();
   const double ke_scale = kinetic_scale(w, d);
   double next_out = 0, next_check = c.min_time, next_snap = c.snapshot_interval, g_start = 0;
   double max_depth_run = 0, last_progress = -1;
@@ -377,7 +388,7 @@ DepositionResult run_deposition(const DepositionConfig& c, const RunOptions& o) 
       next_out += c.output_interval;
     }
     if (c.snapshot_interval > 0 && w.time() >= next_snap) {
-      write_snapshot(w, dir.file("snapshots/" + snapshot_name(snaps++)));
+      snapshot();
       next_snap += c.snapshot_interval;
     }
     if (w.time() >= next_check) {
@@ -398,7 +409,7 @@ DepositionResult run_deposition(const DepositionConfig& c, const RunOptions& o) 
   }
   if (tty) std::fprintf(stderr, "\n");
   series += timeseries_row(w, m, d);
-  write_snapshot(w, dir.file("snapshots/" + snapshot_name(snaps++)));
+  snapshot();
   write_snapshot(w, dir.file("final.h5"));
   r.time = w.time();
   r.steps = w.step_count();

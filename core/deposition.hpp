@@ -22,6 +22,7 @@ struct DepositionConfig {
   double output_interval = 0.01;    // [s] between timeseries rows
   double snapshot_interval = 0.0;   // [s] between snapshots; 0: first and last only
   double check_interval = 0.02;     // [s] between equilibrium checks
+  bool vtk = false;                 // also write RUN_DIR/vtk/ (ParaView) beside every snapshot
   // [box]
   double box_width = 0.8;           // [m]
   double box_height = 1.6;          // [m] side wall height

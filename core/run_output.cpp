@@ -73,7 +73,9 @@ Json& Json::integer(const std::string& k, std::int64_t v) { items_.emplace_back(
 Json& Json::boolean(const std::string& k, bool v) { items_.emplace_back(k, v ? "true" : "false"); return *this; }
 Json& Json::str(const std::string& k, const std::string& v) { items_.emplace_back(k, json_quote(v)); return *this; }
 Json& Json::obj(const std::string& k, const Json& v) {
-  items_.emplace_back(k, "\x01" + std::to_string(objects_.size()));
+  std::string tag(1, '\x01');  // appended, not "\x01" + ...: GCC 12 false -Wrestrict
+  tag += std::to_string(objects_.size());
+  items_.emplace_back(k, tag);
   objects_.emplace_back(k, v);
   return *this;
 }

@@ -253,6 +253,24 @@ std::vector<Vec2> get_xy(hid_t file, const std::string& path, const std::string&
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = Vec2(f[2 * i], f[2 * i + 1]);
   return v;
 }
+
+// Pair resultants (pictures and force chains need no per-point detail).
+void read_contacts(hid_t file, const std::string& path, SnapshotData& s) {
+  s.contact_a = get<std::int32_t>(file, "contacts/body_a", path, 1);
+  s.contact_b = get<std::int32_t>(file, "contacts/body_b", path, 1);
+  s.contact_force = get_xy(file, "contacts/force", path);
+  s.contact_point = get_xy(file, "contacts/point", path);
+  s.contact_normal = get_xy(file, "contacts/normal", path);
+  const std::size_t c = s.contact_a.size();
+  if (s.contact_b.size() != c || s.contact_force.size() != c || s.contact_point.size() != c ||
+      s.contact_normal.size() != c)
+    throw InputError(path, 0, "contacts", "inconsistent array sizes");
+  const auto n = static_cast<std::int32_t>(s.kind.size());
+  for (std::size_t k = 0; k < c; ++k)
+    if (s.contact_a[k] < 0 || s.contact_a[k] >= n || s.contact_b[k] >= n ||
+        -(s.contact_b[k] + 1) >= static_cast<std::int32_t>(s.wall_a.size()))
+      throw InputError(path, 0, "contacts/body_a", "contact " + std::to_string(k) + " names no body or wall");
+}
 }  // namespace
 
 SnapshotData read_snapshot(const std::string& path) {
@@ -286,9 +304,11 @@ SnapshotData read_snapshot(const std::string& path) {
   s.contour = get_xy(file, "contours/xy", path);
   s.wall_a = get_xy(file, "walls/a", path);
   s.wall_b = get_xy(file, "walls/b", path);
+  s.material = get<std::int32_t>(file, "bodies/material", path, 1);
+  read_contacts(file, path, s);
   const std::size_t n = s.kind.size();
   if (s.position.size() != n || s.velocity.size() != n || s.angle.size() != n || s.area.size() != n ||
-      s.omega.size() != n ||
+      s.omega.size() != n || s.material.size() != n ||
       s.contour_offset.size() != n + 1 || s.wall_a.size() != s.wall_b.size())
     throw InputError(path, 0, "bodies", "inconsistent array sizes");
   for (std::size_t i = 0; i < n; ++i)
@@ -298,10 +318,12 @@ SnapshotData read_snapshot(const std::string& path) {
     throw InputError(path, 0, "contours/offset", "does not match contours/xy");
   if (H5Lexists(file, "soft", H5P_DEFAULT) > 0) {
     s.soft_body = get<std::int32_t>(file, "soft/body", path, 1);
+    s.soft_shape = get<std::int32_t>(file, "soft/shape", path, 1);
     s.soft_offset = get<std::int64_t>(file, "soft/node_offset", path, 1);
     s.soft_p = get_xy(file, "soft/p", path);
     s.soft_v = get_xy(file, "soft/v", path);
-    if (s.soft_offset.size() != s.soft_body.size() + 1 || s.soft_v.size() != s.soft_p.size() ||
+    if (s.soft_offset.size() != s.soft_body.size() + 1 || s.soft_shape.size() != s.soft_body.size() ||
+        s.soft_v.size() != s.soft_p.size() ||
         s.soft_offset.back() != static_cast<std::int64_t>(s.soft_p.size()))
       throw InputError(path, 0, "soft/node_offset", "does not match soft/body and soft/p");
     for (std::int32_t b : s.soft_body)

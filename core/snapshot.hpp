@@ -24,8 +24,13 @@ struct SnapshotData {
   std::vector<std::int64_t> contour_offset;  // N+1
   std::vector<Vec2> contour;             // [m] world contour nodes
   std::vector<Vec2> wall_a, wall_b;      // [m]
+  std::vector<std::int32_t> material;    // per body
+  // Contacts: one row per body pair with points; body_b < 0 is wall -(b+1).
+  std::vector<std::int32_t> contact_a, contact_b;
+  std::vector<Vec2> contact_force, contact_point;  // [N/m] on body_a, [m] mean point
+  std::vector<Vec2> contact_normal;      // [-] resultant normal (unit)
   // Soft grains (empty in snapshots without a soft/ group).
-  std::vector<std::int32_t> soft_body;
+  std::vector<std::int32_t> soft_body, soft_shape;
   std::vector<std::int64_t> soft_offset;  // S+1
   std::vector<Vec2> soft_p, soft_v;      // [m], [m/s] nodal parameter positions, velocities
 };

@@ -20,10 +20,19 @@ class InputError : public std::runtime_error {
  private:
   static std::string format(const std::string& f, long line, const std::string& k,
                             const std::string& w) {
+    // Appends only: `":" + std::string` trips GCC 12's false -Wrestrict (PR 105329).
     std::string s = f;
-    if (line > 0) s += ":" + std::to_string(line);
-    if (!k.empty()) s += ": " + k;
-    return s + ": " + w;
+    if (line > 0) {
+      s += ':';
+      s += std::to_string(line);
+    }
+    if (!k.empty()) {
+      s += ": ";
+      s += k;
+    }
+    s += ": ";
+    s += w;
+    return s;
   }
   std::string file_, key_;
   long line_;

@@ -1,0 +1,116 @@
+#include "apps/run_figures.hpp"
+
+#include "apps/plot.hpp"
+#include "core/run_output.hpp"
+#include "geometry/input_error.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace sg::app {
+namespace {
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> v;
+  std::stringstream s(line);
+  for (std::string f; std::getline(s, f, ',');) v.push_back(f);
+  return v;
+}
+
+const std::vector<double>& column(const std::map<std::string, std::vector<double>>& t, const std::string& name,
+                                  const std::string& path) {
+  const auto it = t.find(name);
+  if (it == t.end()) throw InputError(path, 1, name, "column missing");
+  return it->second;
+}
+
+// Axis range of the finite values with 5% padding (a flat curve gets +-1).
+void range(const std::vector<double>& v, double& lo, double& hi) {
+  lo = std::numeric_limits<double>::max(), hi = -lo;
+  for (double x : v)
+    if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  if (hi < lo) lo = 0, hi = 1;
+  const double pad = hi > lo ? 0.05 * (hi - lo) : 1;
+  lo -= pad, hi += pad;
+}
+
+cv::Mat3b panel(const std::string& title, const std::string& xl, const std::string& yl, const std::vector<double>& x,
+                const std::vector<double>& y, const std::vector<Series>& extra = {}) {
+  std::vector<double> fx, fy;  // finite points only: log10 of 0 is not drawn
+  for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i)
+    if (std::isfinite(x[i]) && std::isfinite(y[i])) fx.push_back(x[i]), fy.push_back(y[i]);
+  Axes a{title, xl, yl};
+  range(fx, a.x0, a.x1);
+  std::vector<double> all = fy;
+  for (const Series& s : extra) all.insert(all.end(), s.y.begin(), s.y.end());
+  range(all, a.y0, a.y1);
+  std::vector<Series> s{{"", fx, fy, palette(0), false}};
+  s.insert(s.end(), extra.begin(), extra.end());
+  return line_plot(a, s, {520, 420});
+}
+}  // namespace
+
+std::map<std::string, std::vector<double>> read_csv_columns(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot read the CSV file");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(path, 1, "", "empty CSV file");
+  const std::vector<std::string> names = split(line);
+  std::map<std::string, std::vector<double>> t;
+  for (long row = 2; std::getline(in, line); ++row) {
+    const std::vector<std::string> f = split(line);
+    if (f.size() != names.size()) throw InputError(path, row, "", "row has a different number of columns");
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      char* end = nullptr;
+      const double v = std::strtod(f[k].c_str(), &end);
+      t[names[k]].push_back(end == f[k].c_str() ? std::nan("") : v);
+    }
+  }
+  return t;
+}
+
+cv::Mat3b deposition_figure(const std::string& csv, double kinetic_limit) {
+  const auto t = read_csv_columns(csv);
+  const std::vector<double>& time = column(t, "time_s", csv);
+  std::vector<double> lk;
+  for (double k : column(t, "kinetic_ratio", csv)) lk.push_back(k > 0 ? std::log10(k) : std::nan(""));
+  const Series limit{"equilibrium limit", {time.front(), time.back()},
+                     {std::log10(kinetic_limit), std::log10(kinetic_limit)}, palette(3), true};
+  cv::Mat3b m;
+  cv::hconcat(std::vector<cv::Mat>{panel("kinetic energy", "time [s]", "log10 (KE per grain / m g d)", time, lk, {limit}),
+                                   panel("void ratio (convex hull)", "time [s]", "e [-]", time,
+                                         column(t, "void_ratio_hull", csv)),
+                                   panel("coordination number", "time [s]", "Z = 2 Nc / Np [-]", time,
+                                         column(t, "z", csv))},
+              m);
+  return m;
+}
+
+cv::Mat3b oedometer_figure(const std::string& csv) {
+  const auto t = read_csv_columns(csv);
+  const std::vector<double>& sv = column(t, "sigma_v_Pa", csv);
+  std::vector<double> ls, skpa;
+  for (double s : sv) ls.push_back(s > 0 ? std::log10(s) : std::nan("")), skpa.push_back(s * 1e-3);
+  cv::Mat3b m;
+  cv::hconcat(std::vector<cv::Mat>{panel("compression curve", "log10 (sigma_v / Pa)", "void ratio e [-]", ls,
+                                         column(t, "void_ratio", csv)),
+                                   panel("lateral stress ratio", "sigma_v [kPa]", "K0 = sigma_h / sigma_v [-]", skpa,
+                                         column(t, "K0", csv)),
+                                   panel("coordination number", "sigma_v [kPa]", "Z [-]", skpa, column(t, "z", csv))},
+              m);
+  return m;
+}
+
+void write_png(const cv::Mat& m, const std::string& out, bool force) {
+  if (!force && std::filesystem::exists(out)) throw InputError(out, 0, "", "output exists (use --force to overwrite)");
+  std::vector<unsigned char> b;
+  if (!cv::imencode(".png", m, b)) throw std::runtime_error("cannot encode a PNG");
+  write_file_atomic(out, std::string(b.begin(), b.end()));
+}
+
+}  // namespace sg::app

@@ -1,0 +1,28 @@
+#pragma once
+// Figures of the curves a run writes as CSV (`--plot`): the deposition time
+// series and the oedometer curves, read back from the CSV so a figure can be
+// made again from any finished run directory.
+#include <opencv2/core.hpp>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace sg::app {
+
+// Columns of a CSV file with one header row, by header name (InputError on
+// a missing file or a ragged row).
+std::map<std::string, std::vector<double>> read_csv_columns(const std::string& path);
+
+// timeseries.csv of `softgrain deposit`: log10 of the kinetic ratio with the
+// equilibrium limit, the convex-hull void ratio and Z against time.
+cv::Mat3b deposition_figure(const std::string& csv_path, double kinetic_limit);
+
+// timeseries.csv of `softgrain oedometer`: e against log10(sigma_v), K0 and Z
+// against sigma_v.
+cv::Mat3b oedometer_figure(const std::string& csv_path);
+
+// Encodes m as PNG and writes it atomically; InputError if out exists and not force.
+void write_png(const cv::Mat& m, const std::string& out, bool force);
+
+}  // namespace sg::app
