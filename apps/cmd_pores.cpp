@@ -452,12 +452,15 @@ void add_pores(CLI::App& app) {
                                      "container below the packing surface or the piston")->delimiter(',')->expected(4);
   cmd->add_flag("--chambers", args.chambers, "split connected void into chambers (SNOW-like marker watershed; "
                                              "images: PoreSpy's 0.4 px smoothing and 4 px peak disk)");
-  cmd->add_option("--chamber-sigma", args.chamber_sigma, "chambers: Gaussian smoothing of the distance map [px]");
-  cmd->add_option("--peak-radius", args.peak_radius, "chambers: a marker is the maximum over a disk of this radius [px]");
+  cmd->add_option("--chamber-sigma", args.chamber_sigma, "chambers: Gaussian smoothing of the distance map [px]; default: "
+                  "0.4 px (images), scaled with d50 (snapshots, summary.json states it)");
+  cmd->add_option("--peak-radius", args.peak_radius, "chambers: a marker is the maximum over a disk of this radius [px]; "
+                  "default: 4 px (images), scaled with d50 (snapshots)");
   cmd->add_option("--min-radius", args.min_radius, "smallest inscribed radius counted [m]; default 0.01 d50 (snapshots), never below 2 px");
   cmd->add_option("--bin", args.bin, "PSD bin width [m]; default from 1-2-5 steps, ~30 bins");
   cmd->add_flag("--include-border", args.include_border, "count pores touching a cut of the region");
-  cmd->add_option("--threshold", args.threshold, "images: void where the grey level >= T (for non-binary images)");
+  cmd->add_option("--threshold", args.threshold, "images: void where the grey level >= T [0, 255]; default: none, the "
+                  "image must be binary");
   cmd->add_flag("--invert", args.invert, "images: grains bright, void dark");
   cmd->add_option("--labels", args.labels, "names of the two --compare inputs")->delimiter(',')->expected(2);
   cmd->add_option("--max-memory", args.max_memory_gb, "memory budget [GB]; default: what the system has available");

@@ -33,7 +33,7 @@ void add_shapes(CLI::App& app) {
   gen->add_option("--diameter", args.target.equivalent_diameter, "equivalent diameter [m]")->capture_default_str();
   gen->add_option("--seed", args.target.seed, "random seed")->capture_default_str();
   gen->add_option("--tolerance", args.target.tolerance,
-                  "accept when |roundness - target| and |sphericity - target| are below this "
+                  "accept when |roundness - target| and |sphericity - target| are below this [-] "
                   "(data/shapes used 0.01)")->capture_default_str();
   gen->add_option("-o,--output", args.out, "shape file to write (TOML)")->required();
   desc = s->add_subcommand("describe", "Measure the descriptors of a shape file");

@@ -115,4 +115,44 @@ TEST(Render, SnapshotPictureAndTimeSeriesPlot) {
   EXPECT_EQ(missing.code, 2) << missing.out;
 }
 
+// Option lines of a --help text, each joined with its wrapped description.
+std::vector<std::string> option_lines(const std::string& help) {
+  std::vector<std::string> v;
+  std::istringstream in(help);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("  -", 0) == 0) v.push_back(line);
+    else if (!v.empty() && line.rfind("      ", 0) == 0) v.back() += " " + line;
+    else if (line.empty() || line.back() == ':') v.emplace_back();  // a section ends the option
+  }
+  v.erase(std::remove(v.begin(), v.end(), std::string()), v.end());
+  return v;
+}
+
+// Every value option states its default (CLI11's "=value", or "default" /
+// "omitted" in words) unless required, and every number option its unit.
+TEST(Cli, EverySubcommandHelpStatesDefaultsAndUnits) {
+  int checked = 0;
+  for (const char* sub : {"deposit", "oedometer", "pores", "render", "export-vtk", "shapes generate", "config-reference",
+                          "shapes describe"}) {
+    const sg::test::CliResult h = run_cli(std::string(sub) + " --help");
+    ASSERT_EQ(h.code, 0) << sub;
+    for (const std::string& o : option_lines(h.out)) {
+      if (o.find("--help") != std::string::npos) continue;
+      const std::string head = o.substr(0, o.find("  ", 3));
+      const bool value = head.find(" FLOAT") != std::string::npos || head.find(" INT") != std::string::npos ||
+                         head.find(" UINT") != std::string::npos || head.find(" TEXT") != std::string::npos;
+      if (!value || o.find("REQUIRED") != std::string::npos) continue;
+      ++checked;
+      const bool has_default = head.find('=') != std::string::npos || o.find("default") != std::string::npos ||
+                               o.find("omitted") != std::string::npos || o.find(" x ") != std::string::npos;
+      EXPECT_TRUE(has_default) << sub << ": " << o;
+      if (head.find(" FLOAT") != std::string::npos) EXPECT_NE(o.find('['), std::string::npos) << sub << ": " << o;
+    }
+  }
+  EXPECT_GE(checked, 20);  // the parsing found the options (25 today)
+  const sg::test::CliResult v = run_cli("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_EQ(v.out, "softgrain " SOFTGRAIN_VERSION "\n");
+}
+
 }  // namespace
