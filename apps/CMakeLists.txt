@@ -1,4 +1,5 @@
 add_executable(softgrain main.cpp cmd_deposit.cpp cmd_shapes.cpp cmd_oedometer.cpp
                          cmd_pores.cpp pore_figures.cpp plot.cpp
-                         cmd_render.cpp render.cpp run_figures.cpp cmd_export_vtk.cpp)
+                         cmd_render.cpp render.cpp run_figures.cpp cmd_export_vtk.cpp
+                         cmd_config_reference.cpp)
 target_link_libraries(softgrain PRIVATE softgrain_core CLI11::CLI11 softgrain_warnings opencv_imgcodecs)

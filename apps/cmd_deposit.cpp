@@ -48,6 +48,7 @@ int run_selected(CLI::App& app) {
   if (app.got_subcommand("oedometer")) return run_oedometer();
   if (app.got_subcommand("render")) return run_render();
   if (app.got_subcommand("export-vtk")) return run_export_vtk();
+  if (app.got_subcommand("config-reference")) return run_config_reference();
   return 1;
 }
 

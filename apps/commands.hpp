@@ -8,6 +8,7 @@ void add_pores(CLI::App& app);
 void add_oedometer(CLI::App& app);
 void add_render(CLI::App& app);
 void add_export_vtk(CLI::App& app);
+void add_config_reference(CLI::App& app);
 // Runs the subcommand that was parsed; returns the exit code.
 int run_selected(CLI::App& app);
 int run_deposit();
@@ -16,4 +17,5 @@ int run_pores();
 int run_oedometer();
 int run_render();
 int run_export_vtk();
+int run_config_reference();
 }  // namespace sg::app

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   sg::app::add_oedometer(app);
   sg::app::add_render(app);
   sg::app::add_export_vtk(app);
+  sg::app::add_config_reference(app);
   try {
     app.parse(argc, argv);
     return sg::app::run_selected(app);

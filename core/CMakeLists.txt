@@ -3,7 +3,7 @@ add_library(softgrain_core
   config.cpp
   deposition.cpp oedometer.cpp
   measurements.cpp
-  snapshot.cpp vtk_output.cpp
+  snapshot.cpp vtk_output.cpp config_reference.cpp
   run_output.cpp
   state_hash.cpp
 )

@@ -7,8 +7,35 @@
 
 namespace sg {
 
-ConfigTable::ConfigTable(const toml::table* t, std::string file, std::string prefix, long line)
-    : t_(t), file_(std::move(file)), prefix_(std::move(prefix)), line_(line) {}
+ConfigTable::ConfigTable(const toml::table* t, std::string file, std::string prefix, long line,
+                         std::vector<KeyRecord>* record)
+    : t_(t), record_(record), file_(std::move(file)), prefix_(std::move(prefix)), line_(line) {}
+
+namespace {
+std::string shortest(double v) {
+  std::ostringstream o;
+  o.precision(15);
+  o << v;
+  std::string s = o.str();
+  // TOML needs a float to look like one.
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+const char* range_text(Range r) {
+  switch (r) {
+    case Range::positive: return "> 0";
+    case Range::non_negative: return ">= 0";
+    case Range::fraction: return "[0, 1]";
+    case Range::any: break;
+  }
+  return "";
+}
+}  // namespace
+
+void ConfigTable::note(const std::string& key, const char* type, std::string def, std::string range) {
+  if (record_) record_->push_back({prefix_ + key, type, std::move(def), std::move(range)});
+}
 
 void ConfigTable::fail(const std::string& key, const std::string& what) const {
   long line = line_;
@@ -24,6 +51,7 @@ const toml::node* ConfigTable::get(const std::string& key) {
 bool ConfigTable::has(const std::string& key) const { return t_ && t_->contains(key); }
 
 double ConfigTable::number(const std::string& key, double def, Range r) {
+  note(key, "number", shortest(def), range_text(r));
   const toml::node* n = get(key);
   double v = def;
   if (n) {
@@ -42,6 +70,7 @@ double ConfigTable::number(const std::string& key, double def, Range r) {
 }
 
 std::int64_t ConfigTable::integer(const std::string& key, std::int64_t def, std::int64_t min_value) {
+  note(key, "integer", std::to_string(def), ">= " + std::to_string(min_value));
   const toml::node* n = get(key);
   std::int64_t v = def;
   if (n) {
@@ -54,6 +83,7 @@ std::int64_t ConfigTable::integer(const std::string& key, std::int64_t def, std:
 }
 
 bool ConfigTable::boolean(const std::string& key, bool def) {
+  note(key, "boolean", def ? "true" : "false", "");
   const toml::node* n = get(key);
   if (!n) return def;
   auto b = n->value_exact<bool>();
@@ -62,6 +92,7 @@ bool ConfigTable::boolean(const std::string& key, bool def) {
 }
 
 std::string ConfigTable::string(const std::string& key, const std::string& def) {
+  note(key, "string", "\"" + def + "\"", "");
   const toml::node* n = get(key);
   if (!n) return def;
   auto s = n->value_exact<std::string>();
@@ -70,6 +101,9 @@ std::string ConfigTable::string(const std::string& key, const std::string& def) 
 }
 
 std::vector<std::string> ConfigTable::strings(const std::string& key, const std::vector<std::string>& def) {
+  std::string d = "[";
+  for (const std::string& e : def) d += (d.size() > 1 ? ", \"" : "\"") + e + "\"";
+  note(key, "strings", d + "]", "");
   const toml::node* n = get(key);
   if (!n) return def;
   const toml::array* a = n->as_array();
@@ -85,10 +119,10 @@ std::vector<std::string> ConfigTable::strings(const std::string& key, const std:
 
 ConfigTable ConfigTable::table(const std::string& key) {
   const toml::node* n = get(key);
-  if (!n) return ConfigTable(nullptr, file_, prefix_ + key + ".", line_);
+  if (!n) return ConfigTable(nullptr, file_, prefix_ + key + ".", line_, record_);
   const toml::table* t = n->as_table();
   if (!t) fail(key, "expected a table");
-  return ConfigTable(t, file_, prefix_ + key + ".", static_cast<long>(n->source().begin.line));
+  return ConfigTable(t, file_, prefix_ + key + ".", static_cast<long>(n->source().begin.line), record_);
 }
 
 std::vector<std::string> ConfigTable::keys() const {
@@ -111,11 +145,16 @@ ConfigFile::ConfigFile(const std::string& path) : path_(path) {
   if (!in) throw InputError(path, 0, "", "cannot open file");
   std::stringstream ss;
   ss << in.rdbuf();
+  parse(ss.str());
+}
+
+ConfigFile::ConfigFile(const std::string& path, const std::string& text) : path_(path) { parse(text); }
+
+void ConfigFile::parse(const std::string& text) {
   try {
-    doc_ = toml::parse(ss.str(), path);
+    doc_ = toml::parse(text, path_);
   } catch (const toml::parse_error& e) {
-    throw InputError(path, static_cast<long>(e.source().begin.line), "",
-                     std::string(e.description()));
+    throw InputError(path_, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
   }
 }
 

@@ -17,9 +17,20 @@ namespace sg {
 
 enum class Range { any, positive, non_negative, fraction };  // fraction: [0, 1]
 
+// What a reader asked for: every key with its default and accepted range, in
+// reading order. Reading an empty document records the whole schema with the
+// defaults of the code, which is how docs/config_reference.md is generated.
+struct KeyRecord {
+  std::string key;           // full dotted name, e.g. grains.soft.E
+  std::string type;          // number, integer, boolean, string, strings
+  std::string default_text;  // as TOML would spell it
+  std::string range;         // e.g. "> 0", ">= 1", "[0, 1]"; empty: any
+};
+
 class ConfigTable {
  public:
-  ConfigTable(const toml::table* t, std::string file, std::string prefix, long line);
+  ConfigTable(const toml::table* t, std::string file, std::string prefix, long line,
+              std::vector<KeyRecord>* record = nullptr);
   double number(const std::string& key, double def, Range r = Range::any);
   std::int64_t integer(const std::string& key, std::int64_t def, std::int64_t min_value);
   bool boolean(const std::string& key, bool def);
@@ -35,7 +46,9 @@ class ConfigTable {
 
  private:
   const toml::node* get(const std::string& key);
+  void note(const std::string& key, const char* type, std::string def, std::string range);
   const toml::table* t_;
+  std::vector<KeyRecord>* record_;
   std::string file_, prefix_;
   long line_;
   std::set<std::string> used_;
@@ -45,12 +58,18 @@ class ConfigTable {
 class ConfigFile {
  public:
   explicit ConfigFile(const std::string& path);  // InputError if unreadable/invalid
-  ConfigTable root() { return ConfigTable(&doc_, path_, "", 0); }
+  // An in-memory document named `path` (errors name it; relative paths in it
+  // resolve against its directory).
+  ConfigFile(const std::string& path, const std::string& text);
+  ConfigTable root() { return ConfigTable(&doc_, path_, "", 0, &record_); }
   const std::string& path() const { return path_; }
+  const std::vector<KeyRecord>& recorded() const { return record_; }
 
  private:
+  void parse(const std::string& text);
   std::string path_;
   toml::table doc_;
+  std::vector<KeyRecord> record_;
 };
 
 }  // namespace sg

@@ -46,6 +46,11 @@ ContactParams read_contact(ConfigTable& t, const ContactParams& def) {
 
 DepositionConfig read_deposition_config(const std::string& path) {
   ConfigFile file(path);
+  return read_deposition_config(file);
+}
+
+DepositionConfig read_deposition_config(ConfigFile& file) {
+  const std::string& path = file.path();
   ConfigTable root = file.root();
   DepositionConfig c;
   c.source = path;

@@ -57,6 +57,8 @@ struct DepositionConfig {
 };
 
 DepositionConfig read_deposition_config(const std::string& path);  // InputError
+class ConfigFile;
+DepositionConfig read_deposition_config(ConfigFile& file);         // records its keys in file
 std::string to_toml(const DepositionConfig& c);                    // effective config
 std::vector<std::string> default_shape_files();
 

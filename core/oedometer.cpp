@@ -18,6 +18,11 @@ namespace fs = std::filesystem;
 
 OedometerConfig read_oedometer_config(const std::string& path) {
   ConfigFile file(path);
+  return read_oedometer_config(file);
+}
+
+OedometerConfig read_oedometer_config(ConfigFile& file) {
+  const std::string& path = file.path();
   ConfigTable root = file.root();
   OedometerConfig c;
   c.source = path;

@@ -34,6 +34,8 @@ struct OedometerConfig {
 };
 
 OedometerConfig read_oedometer_config(const std::string& path);  // InputError
+class ConfigFile;
+OedometerConfig read_oedometer_config(ConfigFile& file);        // records its keys in file
 std::string to_toml(const OedometerConfig& c);
 
 // One row of the record [SI units].

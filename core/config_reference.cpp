@@ -1,0 +1,130 @@
+#include "core/config_reference.hpp"
+
+#include "core/config.hpp"
+#include "core/deposition.hpp"
+#include "core/oedometer.hpp"
+
+#include <map>
+#include <sstream>
+
+namespace sg {
+namespace {
+struct KeyDoc {
+  const char* unit;
+  const char* meaning;
+};
+
+// Unit and meaning of every key, by command. Defaults and ranges are NOT
+// here: they are recorded from the readers.
+const std::map<std::string, KeyDoc>& docs() {
+  static const std::map<std::string, KeyDoc> d = {
+      {"deposit:run.seed", {"-", "random seed (orientations, shape choice, disk and soft placement)"}},
+      {"deposit:run.max_time", {"s", "simulated-time limit"}},
+      {"deposit:run.output_interval", {"s", "between rows of timeseries.csv"}},
+      {"deposit:run.snapshot_interval", {"s", "between snapshots; 0: first and last only"}},
+      {"deposit:run.check_interval", {"s", "between equilibrium checks"}},
+      {"deposit:run.vtk", {"-", "also write vtk/*.vtp and vtk/series.pvd for ParaView (docs/vtk_output.md)"}},
+      {"deposit:box.width", {"m", "inner width of the container"}},
+      {"deposit:box.height", {"m", "side-wall height (the initial grid must fit below it)"}},
+      {"deposit:grains.count", {"-", "number of grains"}},
+      {"deposit:grains.shapes", {"-", "shape files relative to the config file; [] = data/shapes/angular_1..4"}},
+      {"deposit:grains.diameter", {"m", "equivalent diameter every outline is scaled to"}},
+      {"deposit:grains.disk_fraction", {"-", "rigid disks by number"}},
+      {"deposit:grains.spacing", {"-", "grid pitch / circumscribed diameter (grains that overlap: error)"}},
+      {"deposit:grains.density", {"kg/m^3", "grain density (2D: mass per metre = density x area)"}},
+      {"deposit:grains.soft_fraction", {"-", "soft EFG rubber discs by number; disk + soft fractions <= 1"}},
+      {"deposit:grains.soft.E", {"Pa", "Young's modulus of the rubber (seed 001)"}},
+      {"deposit:grains.soft.nu", {"-", "Poisson's ratio, in (-1, 0.5); the formulation does not lock near 0.5"}},
+      {"deposit:grains.soft.density", {"kg/m^3", "rubber density"}},
+      {"deposit:grains.soft.node_spacing", {"m", "EFG node spacing h (ring and interior), <= diameter / 4"}},
+      {"deposit:grains.soft.damping", {"1/s", "mass-proportional damping of the deformation (not the rigid motion)"}},
+      {"deposit:grains.soft.mass_scaling", {"-", ">= 1: soft-node inertia factor for quasi-static runs"}},
+      {"deposit:contact.node_spacing", {"m", "largest distance between contour nodes"}},
+      {"deposit:contact.disk_contact_length", {"m", "stiffness length of disk contacts; 0: the node spacing"}},
+      {"deposit:contact.kn", {"Pa/m", "normal penalty stiffness, grain-grain"}},
+      {"deposit:contact.kt", {"Pa/m", "tangential penalty stiffness, grain-grain"}},
+      {"deposit:contact.mu", {"-", "grain-grain friction coefficient"}},
+      {"deposit:contact.damping_ratio", {"-", "fraction of critical damping, < 1"}},
+      {"deposit:contact.wall.kn", {"Pa/m", "grain-wall normal stiffness; default: contact.kn"}},
+      {"deposit:contact.wall.kt", {"Pa/m", "grain-wall tangential stiffness; default: contact.kt"}},
+      {"deposit:contact.wall.mu", {"-", "wall friction (seed 001)"}},
+      {"deposit:contact.wall.damping_ratio", {"-", "grain-wall damping ratio, < 1; default: contact.damping_ratio"}},
+      {"deposit:gravity.g", {"m/s^2", "gravity, downwards"}},
+      {"deposit:time.safety", {"-", "fraction of the stable-step bound, <= 1"}},
+      {"deposit:time.dt", {"s", "explicit step (must not exceed the bound); 0: from the bound"}},
+      {"deposit:equilibrium.kinetic_ratio", {"-", "limit on mean KE per grain / (mean m g d)"}},
+      {"deposit:equilibrium.unbalanced_ratio", {"-", "limit on mean abs(F_net) / mean m g"}},
+      {"deposit:equilibrium.min_time", {"s", "no equilibrium check before this time"}},
+      {"deposit:safety.max_depth_fraction", {"-", "stop (exit 3) if a penetration exceeds this x d"}},
+      {"oedometer:piston.velocity", {"m/s", "piston speed (seed 001: 5 cm/s)"}},
+      {"oedometer:piston.gap", {"m", "start clearance above the packing"}},
+      {"oedometer:stop.e_min", {"-", "void ratio of the densest packing (a friction sweep); e_min = e_max = 0: no "
+                                     "relative-density stop"}},
+      {"oedometer:stop.e_max", {"-", "void ratio of the loosest packing; must be > e_min when given"}},
+      {"oedometer:stop.relative_density", {"-", "stop when (e_max - e) / (e_max - e_min) >= this"}},
+      {"oedometer:stop.max_stress", {"Pa", "stop when sigma_v >= this; 0: off"}},
+      {"oedometer:stop.max_strain", {"-", "stop when piston travel / initial height >= this, in (0, 0.9)"}},
+      {"oedometer:stop.max_time", {"s", "simulated-time limit"}},
+      {"oedometer:record.output_interval", {"s", "between rows of timeseries.csv"}},
+      {"oedometer:index.stress_min", {"Pa", "compaction-index fit range, lower end; 0 and 0: [final/100, final]"}},
+      {"oedometer:index.stress_max", {"Pa", "compaction-index fit range, upper end (> stress_min)"}},
+      {"oedometer:safety.max_depth_fraction", {"-", "stop (exit 3) if a penetration exceeds this x d"}},
+  };
+  return d;
+}
+
+struct Command {
+  const char* name;
+  const char* title;
+  std::vector<KeyRecord> keys;
+};
+
+// The defaults as the code has them: each reader on an empty document.
+std::vector<Command> recorded() {
+  ConfigFile dep("<defaults>", ""), oed("<defaults>", "");
+  read_deposition_config(dep);
+  read_oedometer_config(oed);
+  return {{"deposit", "`softgrain deposit CONFIG.toml`", dep.recorded()},
+          {"oedometer", "`softgrain oedometer OEDO.toml --packing RUN_DIR`", oed.recorded()}};
+}
+
+std::string cell(const std::string& s) { return s.empty() ? "-" : s; }
+}  // namespace
+
+std::string config_reference_markdown() {
+  std::ostringstream o;
+  o << "# Config reference (generated)\n\n"
+    << "Generated by `softgrain config-reference` from the readers in the code (defaults and accepted\n"
+    << "ranges) and the unit table in `core/config_reference.cpp`; `tests/unit/test_config_reference.cpp`\n"
+    << "fails when this page is stale. Regenerate with\n"
+    << "`build/release/apps/softgrain config-reference > docs/config_reference.md`.\n\n"
+    << "Every key is optional. Unknown keys, wrong types and out-of-range values stop with\n"
+    << "`error: FILE:LINE: key: what is wrong` (exit 2). A run writes its effective config (every key)\n"
+    << "to `RUN_DIR/config.toml`.\n";
+  for (const Command& c : recorded()) {
+    o << "\n## " << c.title << "\n\n| key | type | default | range | unit | meaning |\n|---|---|---|---|---|---|\n";
+    for (const KeyRecord& k : c.keys) {
+      const auto it = docs().find(std::string(c.name) + ":" + k.key);
+      const KeyDoc d = it == docs().end() ? KeyDoc{"?", "(undocumented)"} : it->second;
+      o << "| " << k.key << " | " << k.type << " | " << k.default_text << " | " << cell(k.range) << " | " << d.unit
+        << " | " << d.meaning << " |\n";
+    }
+  }
+  return o.str();
+}
+
+std::vector<std::string> config_reference_gaps() {
+  std::vector<std::string> gaps;
+  std::map<std::string, int> seen;
+  for (const Command& c : recorded())
+    for (const KeyRecord& k : c.keys) {
+      const std::string id = std::string(c.name) + ":" + k.key;
+      if (!docs().count(id)) gaps.push_back("undocumented " + id);
+      seen[id]++;
+    }
+  for (const auto& [id, doc] : docs())
+    if (!seen.count(id)) gaps.push_back("documented but never read " + id);
+  return gaps;
+}
+
+}  // namespace sg
