@@ -1,19 +1,25 @@
 #include "apps/commands.hpp"
 #include "geometry/descriptors.hpp"
+#include "geometry/input_error.hpp"
 #include "geometry/shape_generator.hpp"
+#include "geometry/shape_import.hpp"
 #include "geometry/shape_io.hpp"
 
 #include <cstdio>
 #include <filesystem>
+
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 
 namespace sg::app {
 namespace {
 struct ShapesArgs {
   geom::ShapeTarget target;
-  std::string out, file;
+  geom::ImportOptions import;
+  std::string out, file, photo;
+  bool force = false;
 } args;
-CLI::App *gen = nullptr, *desc = nullptr;
+CLI::App *gen = nullptr, *desc = nullptr, *imp = nullptr;
 
 void print(const geom::ShapeDescriptors& d) {
   std::printf("  roundness %.4f (Wadell, corner circles / inscribed circle)\n", d.roundness);
@@ -25,7 +31,7 @@ void print(const geom::ShapeDescriptors& d) {
 }  // namespace
 
 void add_shapes(CLI::App& app) {
-  CLI::App* s = app.add_subcommand("shapes", "Grain outlines: generate and describe shape files");
+  CLI::App* s = app.add_subcommand("shapes", "Grain outlines: generate, import from a photograph, describe shape files");
   s->require_subcommand(1);
   gen = s->add_subcommand("generate", "Generate an angular outline with target roundness and sphericity");
   gen->add_option("--roundness", args.target.roundness, "target Wadell roundness [-]")->capture_default_str();
@@ -36,11 +42,51 @@ void add_shapes(CLI::App& app) {
                   "accept when |roundness - target| and |sphericity - target| are below this [-] "
                   "(data/shapes used 0.01)")->capture_default_str();
   gen->add_option("-o,--output", args.out, "shape file to write (TOML)")->required();
+  imp = s->add_subcommand("import", "Outline of one grain from a photograph or scan (threshold, contour, "
+                                    "simplification, CGAL validity check and repair) written as a shape file");
+  imp->add_option("photo", args.photo, "image of one grain (.png, .jpg, .tif, ...)")->required();
+  imp->add_option("--px-per-mm", args.import.px_per_mm, "image resolution [px/mm]")->required();
+  imp->add_option("--threshold", args.import.threshold, "grey level [0, 255]: grain where level < T; "
+                                                        "default: Otsu's level between the two modes");
+  imp->add_flag("--invert", args.import.invert, "grain bright on a dark background");
+  imp->add_option("--smooth", args.import.smooth, "Gaussian sigma along the traced contour [px] (removes the pixel "
+                                                  "staircase; 0: none)")->capture_default_str();
+  imp->add_option("--simplify", args.import.simplify, "Douglas-Peucker tolerance [px]; 0 keeps every boundary "
+                                                      "point")->capture_default_str();
+  imp->add_option("-o,--output", args.out, "shape file to write (TOML, e.g. data/shapes/NAME.toml)")->required();
+  imp->add_flag("--force", args.force, "overwrite an existing shape file");
   desc = s->add_subcommand("describe", "Measure the descriptors of a shape file");
   desc->add_option("file", args.file, "shape file (TOML)")->required();
 }
 
+int run_import() {
+  if (!args.force && std::filesystem::exists(args.out))
+    throw InputError(args.out, 0, "", "exists (use --force to overwrite)");
+  if (args.import.simplify < 0) throw InputError("--simplify", 0, "", "must be >= 0");
+  if (args.import.smooth < 0 || args.import.smooth > 50) throw InputError("--smooth", 0, "", "must be in [0, 50] px");
+  if (args.import.threshold > 256) throw InputError("--threshold", 0, "", "must be in [0, 256]");
+  // Checked first: OpenCV would print its own warning for a missing file.
+  if (!std::filesystem::is_regular_file(args.photo)) throw InputError(args.photo, 0, "", "no such image file");
+  const cv::Mat img = cv::imread(args.photo, cv::IMREAD_GRAYSCALE);
+  const geom::ImportResult r = geom::import_outline(img, args.import, args.photo);
+  geom::ShapeFile f;
+  f.name = std::filesystem::path(args.out).stem().string();
+  f.outline = r.outline;
+  char src[400];
+  std::snprintf(src, sizeof src, "imported: %s at %.6g px/mm, threshold %d, smooth %.3g px, simplify %.3g px",
+                std::filesystem::path(args.photo).filename().string().c_str(), args.import.px_per_mm, r.threshold,
+                args.import.smooth, args.import.simplify);
+  f.source = src;
+  geom::write_shape_file(args.out, f);
+  std::printf("wrote %s (%zu vertices from %d boundary pixels; %d%s, %d repair%s)\n", args.out.c_str(),
+              r.outline.size(), r.boundary_pixels, r.components, r.components == 1 ? " component" : " components, the largest kept",
+              r.repairs, r.repairs == 1 ? "" : "s");
+  print(geom::describe(r.outline));
+  return 0;
+}
+
 int run_shapes() {
+  if (imp->parsed()) return run_import();
   if (gen->parsed()) {
     const geom::GeneratedShape g = geom::generate_shape(args.target);
     geom::ShapeFile f;

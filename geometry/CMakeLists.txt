@@ -4,6 +4,7 @@ add_library(softgrain_geometry
   descriptors.cpp
   shape_generator.cpp
   shape_io.cpp
+  shape_import.cpp
   packing_geometry.cpp
   raster.cpp
   chambers.cpp
