@@ -35,7 +35,8 @@ int run_deposit() {
               r.void_ratio.hull, r.void_ratio.window, r.coordination.z, r.max_depth,
               100 * r.max_depth / c.diameter);
   std::printf("  energy balance residual %.3f%% of the gravitational energy released\n", 100 * r.energy_residual);
-  if (args.plot) write_png(deposition_figure(args.out + "/timeseries.csv", c.kinetic_ratio), args.out + "/timeseries.png", true);
+  if (args.plot)
+    write_png(deposition_figure(args.out + "/timeseries.csv", c.kinetic_ratio), args.out + "/timeseries.png", true);
   std::printf("results in %s/ (summary.json, timeseries.csv, final.h5, snapshots/%s)\n", args.out.c_str(),
               args.plot ? ", timeseries.png" : "");
   return r.equilibrium ? 0 : 4;

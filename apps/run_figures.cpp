@@ -94,15 +94,21 @@ cv::Mat3b deposition_figure(const std::string& csv, double kinetic_limit) {
 cv::Mat3b oedometer_figure(const std::string& csv) {
   const auto t = read_csv_columns(csv);
   const std::vector<double>& sv = column(t, "sigma_v_Pa", csv);
+  // K0 and Z from 1% of the largest sigma_v on: before the piston bears on
+  // the packing, sigma_h / sigma_v divides self-weight by almost nothing.
+  const double smax = sv.empty() ? 0 : *std::max_element(sv.begin(), sv.end());
   std::vector<double> ls, skpa;
-  for (double s : sv) ls.push_back(s > 0 ? std::log10(s) : std::nan("")), skpa.push_back(s * 1e-3);
+  for (double s : sv)
+    ls.push_back(s > 0 ? std::log10(s) : std::nan("")), skpa.push_back(s >= 0.01 * smax ? s * 1e-3 : std::nan(""));
+  const char* from = " (sigma_v >= 1% of max)";
+  const cv::Mat3b e = panel("compression curve", "log10 (sigma_v / Pa)", "void ratio e [-]", ls,
+                            column(t, "void_ratio", csv));
+  const cv::Mat3b k = panel(std::string("lateral stress ratio") + from, "sigma_v [kPa]", "K0 = sigma_h / sigma_v [-]",
+                            skpa, column(t, "K0", csv));
+  const cv::Mat3b z = panel(std::string("coordination number") + from, "sigma_v [kPa]", "Z [-]", skpa,
+                            column(t, "z", csv));
   cv::Mat3b m;
-  cv::hconcat(std::vector<cv::Mat>{panel("compression curve", "log10 (sigma_v / Pa)", "void ratio e [-]", ls,
-                                         column(t, "void_ratio", csv)),
-                                   panel("lateral stress ratio", "sigma_v [kPa]", "K0 = sigma_h / sigma_v [-]", skpa,
-                                         column(t, "K0", csv)),
-                                   panel("coordination number", "sigma_v [kPa]", "Z [-]", skpa, column(t, "z", csv))},
-              m);
+  cv::hconcat(std::vector<cv::Mat>{e, k, z}, m);
   return m;
 }
 

@@ -18,12 +18,17 @@ namespace {
 // The outline filled dark on a light background at px_per_mm, with a margin.
 cv::Mat1b photograph(const Contour& c, double px_per_mm, int margin = 40) {
   double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
-  for (const Vec2& v : c) x0 = std::min(x0, v.x()), x1 = std::max(x1, v.x()), y0 = std::min(y0, v.y()), y1 = std::max(y1, v.y());
+  for (const Vec2& v : c) {
+    x0 = std::min(x0, v.x()), x1 = std::max(x1, v.x());
+    y0 = std::min(y0, v.y()), y1 = std::max(y1, v.y());
+  }
   const double s = px_per_mm * 1e3;  // px per m
-  cv::Mat1b img(static_cast<int>((y1 - y0) * s) + 2 * margin, static_cast<int>((x1 - x0) * s) + 2 * margin, uchar(230));
+  cv::Mat1b img(static_cast<int>((y1 - y0) * s) + 2 * margin, static_cast<int>((x1 - x0) * s) + 2 * margin,
+                uchar(230));
   std::vector<cv::Point> p;
   const int sh = 8;  // sub-pixel vertices: the drawing is the polygon, not a rounded copy
-  for (const Vec2& v : c) p.emplace_back(cvRound(((v.x() - x0) * s + margin) * (1 << sh)), cvRound(((y1 - v.y()) * s + margin) * (1 << sh)));
+  for (const Vec2& v : c)
+    p.emplace_back(cvRound(((v.x() - x0) * s + margin) * (1 << sh)), cvRound(((y1 - v.y()) * s + margin) * (1 << sh)));
   cv::fillPoly(img, std::vector<std::vector<cv::Point>>{p}, cv::Scalar(40), cv::LINE_8, sh);
   return img;
 }
