@@ -37,7 +37,7 @@ void expect_within(double got, double want, double rel, const char* what) {
   EXPECT_NEAR(got, want, rel * std::abs(want)) << what;
 }
 
-TEST(ShapeImport, DrawnOutlineRoundTripsWithinOnePercent) {
+TEST(ShapeImport, DrawnOutlineRoundTripsInAreaAndDescriptors) {
   for (int k = 1; k <= 4; ++k) {
     SCOPED_TRACE("angular_" + std::to_string(k));
     const ShapeFile f = read_shape_file(SOFTGRAIN_SOURCE_DIR "/data/shapes/angular_" + std::to_string(k) + ".toml");
