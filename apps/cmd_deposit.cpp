@@ -1,4 +1,5 @@
 #include "apps/commands.hpp"
+#include "apps/run_figures.hpp"
 #include "core/deposition.hpp"
 #include "core/signals.hpp"
 #include "geometry/input_error.hpp"
@@ -10,7 +11,7 @@ namespace sg::app {
 namespace {
 struct DepositArgs {
   std::string config, out = "runs/deposit", resume;
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, plot = false;
 } args;
 CLI::App* cmd = nullptr;
 }  // namespace
@@ -24,7 +25,8 @@ void add_deposit(CLI::App& app) {
   cmd->add_flag("-q,--quiet", args.quiet, "no progress line on stderr");
   cmd->add_option("--resume", args.resume,
                   "continue RUN_DIR exactly from its newest good checkpoint (config: RUN_DIR/config.toml, "
-                  "where only run.max_time may be changed)");
+                  "where only run.max_time may be changed); default: a fresh run");
+  cmd->add_flag("--plot", args.plot, "also write timeseries.png (kinetic energy, void ratio, Z against time)");
 }
 
 int run_deposit() {
@@ -45,7 +47,10 @@ int run_deposit() {
               r.void_ratio.hull, r.void_ratio.window, r.coordination.z, r.max_depth,
               100 * r.max_depth / c.diameter);
   std::printf("  energy balance residual %.3f%% of the gravitational energy released\n", 100 * r.energy_residual);
-  std::printf("results in %s/ (summary.json, timeseries.csv, final.h5, snapshots/)\n", o.out_dir.c_str());
+  if (args.plot)
+    write_png(deposition_figure(o.out_dir + "/timeseries.csv", c.kinetic_ratio), o.out_dir + "/timeseries.png", true);
+  std::printf("results in %s/ (summary.json, timeseries.csv, final.h5, snapshots/%s)\n", o.out_dir.c_str(),
+              args.plot ? ", timeseries.png" : "");
   return r.equilibrium ? 0 : 4;
 }
 
@@ -55,6 +60,9 @@ int run_selected(CLI::App& app) {
   if (app.got_subcommand("pores")) return run_pores();
   if (app.got_subcommand("oedometer")) return run_oedometer();
   if (app.got_subcommand("sweep")) return run_sweep_command();
+  if (app.got_subcommand("render")) return run_render();
+  if (app.got_subcommand("export-vtk")) return run_export_vtk();
+  if (app.got_subcommand("config-reference")) return run_config_reference();
   return 1;
 }
 

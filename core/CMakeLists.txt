@@ -3,7 +3,7 @@ add_library(softgrain_core
   config.cpp sweep_config.cpp sweep.cpp sweep_tables.cpp process_pool.cpp
   deposition.cpp oedometer.cpp
   measurements.cpp
-  snapshot.cpp
+  snapshot.cpp vtk_output.cpp config_reference.cpp
   h5io.cpp checkpoint.cpp
   blowup.cpp signals.cpp
   run_output.cpp

@@ -7,6 +7,7 @@
 #include "core/signals.hpp"
 #include "core/snapshot.hpp"
 #include "core/state_hash.hpp"
+#include "core/vtk_output.hpp"
 #include "geometry/shape_io.hpp"
 
 #include <unistd.h>
@@ -18,6 +19,7 @@
 #include <fstream>
 #include <iterator>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -65,6 +67,7 @@ DepositionConfig read_deposition_config(ConfigFile& file) {
     c.snapshot_interval = t.number("snapshot_interval", c.snapshot_interval, Range::non_negative);
     c.check_interval = t.number("check_interval", c.check_interval, Range::positive);
     c.checkpoint_interval = t.number("checkpoint_interval", c.checkpoint_interval, Range::non_negative);
+    c.vtk = t.boolean("vtk", c.vtk);
     t.finish();
   }
   {
@@ -153,7 +156,8 @@ std::string to_toml(const DepositionConfig& c) {
     << "[run]\nseed = " << c.seed << "\nmax_time = " << c.max_time << "  # s\noutput_interval = "
     << c.output_interval << "  # s\nsnapshot_interval = " << c.snapshot_interval
     << "  # s\ncheck_interval = " << c.check_interval << "  # s\ncheckpoint_interval = "
-    << c.checkpoint_interval << "  # s\n\n"
+    << c.checkpoint_interval << "  # s\nvtk = " << (c.vtk ? "true" : "false")
+    << "  # also write vtk/*.vtp and vtk/series.pvd (ParaView)\n\n"
     << "[box]\nwidth = " << c.box_width << "  # m\nheight = " << c.box_height << "  # m\n\n"
     << "[grains]\ncount = " << c.count << "\nshapes = [";
   const std::vector<std::string> shapes = c.shapes.empty() ? default_shape_files() : c.shapes;
@@ -404,6 +408,7 @@ struct Session {
   CheckpointStore store;
   std::string config;  // the effective configuration text, stored in every checkpoint
   std::chrono::steady_clock::time_point t0;
+  std::optional<VtkSeries> vtk;  // run.vtk: RUN_DIR/vtk/ beside every snapshot
   double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
 };
 
@@ -479,7 +484,14 @@ void write_summary(const Session& s, const DepositionResult& r, double released)
   s.dir.write("summary.json", sum.dump() + "\n");
 }
 
-DepositionResult finish(const Session& s, Progress& pr, const Monitor& m) {
+// A snapshot of the run, and its ParaView twin with run.vtk.
+void snapshot(Session& s, Progress& p) {
+  const std::string path = s.dir.file("snapshots/" + snapshot_name(p.snaps++));
+  write_snapshot(s.w, path);
+  if (s.vtk) s.vtk->add(path);
+}
+
+DepositionResult finish(Session& s, Progress& pr, const Monitor& m) {
   World& w = s.w;
   const DepositionConfig& c = s.c;
   const RunDirectory& dir = s.dir;
@@ -487,7 +499,7 @@ DepositionResult finish(const Session& s, Progress& pr, const Monitor& m) {
   DepositionResult r;
   r.equilibrium = pr.equilibrium;
   pr.series += timeseries_row(w, m, d);
-  write_snapshot(w, dir.file("snapshots/" + snapshot_name(pr.snaps++)));
+  snapshot(s, pr);
   write_snapshot(w, dir.file("final.h5"));
   save_checkpoint(s, pr);  // a longer run.max_time can continue from here
   r.time = w.time();
@@ -544,7 +556,7 @@ DepositionResult run_loop(Session& s, Progress pr) {
       pr.next_out += c.output_interval;
     }
     if (c.snapshot_interval > 0 && w.time() >= pr.next_snap) {
-      write_snapshot(w, s.dir.file("snapshots/" + snapshot_name(pr.snaps++)));
+      snapshot(s, pr);
       pr.next_snap += c.snapshot_interval;
     }
     if (w.time() >= pr.next_check) {
@@ -575,13 +587,14 @@ DepositionResult run_deposition(const DepositionConfig& c, const RunOptions& o) 
   RunDirectory dir(o.out_dir, o.force);
   const std::string config = to_toml(c);
   dir.write("config.toml", config);
-  Session s{w, c, o, dir, CheckpointStore(dir.file("checkpoints")), config, t0};
+  Session s{w, c, o, dir, CheckpointStore(dir.file("checkpoints")), config, t0, std::nullopt};
   Progress pr;
   pr.series = timeseries_header();
   pr.next_check = c.min_time;
   pr.next_snap = c.snapshot_interval;
   pr.next_checkpoint = c.checkpoint_interval;
-  write_snapshot(w, dir.file("snapshots/" + snapshot_name(pr.snaps++)));
+  if (c.vtk) s.vtk.emplace(dir.file("vtk"), soft_models(w));
+  snapshot(s, pr);
   return run_loop(s, pr);
 }
 
@@ -611,7 +624,10 @@ DepositionResult resume_deposition(const RunOptions& o) {
   if (w.time() >= c.max_time)
     input_error(cfg, "run.max_time", "the run already reached t = " + std::to_string(w.time()) +
                                                  " s; raise run.max_time in config.toml to extend it");
-  Session s{w, c, o, dir, std::move(store), config, t0};
+  Session s{w, c, o, dir, std::move(store), config, t0, std::nullopt};
+  // run.vtk after a resume: the series holds the resumed part; `softgrain
+  // export-vtk RUN_DIR --force` rebuilds it from every snapshot.
+  if (c.vtk) s.vtk.emplace(dir.file("vtk"), soft_models(w));
   return run_loop(s, pr);
 }
 

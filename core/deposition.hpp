@@ -24,6 +24,7 @@ struct DepositionConfig {
   double snapshot_interval = 0.0;   // [s] between snapshots; 0: first and last only
   double check_interval = 0.02;     // [s] between equilibrium checks
   double checkpoint_interval = 0.25; // [s] simulated, between checkpoints; 0: at the end (and on a stop) only
+  bool vtk = false;                 // also write RUN_DIR/vtk/ (ParaView) beside every snapshot
   // [box]
   double box_width = 0.8;           // [m]
   double box_height = 1.6;          // [m] side wall height
@@ -59,7 +60,7 @@ struct DepositionConfig {
 };
 
 DepositionConfig read_deposition_config(const std::string& path);  // InputError
-DepositionConfig read_deposition_config(ConfigFile& file);          // relative paths from file.path()
+DepositionConfig read_deposition_config(ConfigFile& file);          // relative paths from file.path(); records its keys in file
 std::string to_toml(const DepositionConfig& c);                    // effective config
 std::vector<std::string> default_shape_files();
 
