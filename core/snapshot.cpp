@@ -253,6 +253,34 @@ std::vector<Vec2> get_xy(hid_t file, const std::string& path, const std::string&
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = Vec2(f[2 * i], f[2 * i + 1]);
   return v;
 }
+// contacts/ and contact_points/, checked against the bodies and walls.
+void read_contacts(hid_t file, const std::string& path, SnapshotData& s) {
+  s.has_contacts = true;
+  s.contact_a = get<std::int32_t>(file, "contacts/body_a", path, 1);
+  s.contact_b = get<std::int32_t>(file, "contacts/body_b", path, 1);
+  s.point_contact = get<std::int64_t>(file, "contact_points/contact", path, 1);
+  s.point_node = get<std::int32_t>(file, "contact_points/node", path, 1);
+  s.point_pass = get<std::int32_t>(file, "contact_points/pass", path, 1);
+  s.point_xy = get_xy(file, "contact_points/point", path);
+  s.point_normal = get_xy(file, "contact_points/normal", path);
+  s.point_force = get_xy(file, "contact_points/force", path);
+  s.point_depth = get<double>(file, "contact_points/depth", path, 1);
+  s.point_fn = get<double>(file, "contact_points/fn", path, 1);
+  const std::size_t c = s.contact_a.size(), p = s.point_contact.size();
+  if (s.contact_b.size() != c)
+    throw InputError(path, 0, "contacts/body_b", "size differs from contacts/body_a");
+  if (s.point_node.size() != p || s.point_pass.size() != p || s.point_xy.size() != p ||
+      s.point_normal.size() != p || s.point_force.size() != p || s.point_depth.size() != p || s.point_fn.size() != p)
+    throw InputError(path, 0, "contact_points", "inconsistent array sizes");
+  const auto n = static_cast<std::int32_t>(s.kind.size()), walls = static_cast<std::int32_t>(s.wall_a.size());
+  for (std::size_t k = 0; k < c; ++k)
+    if (s.contact_a[k] < 0 || s.contact_a[k] >= n || s.contact_b[k] >= n || s.contact_b[k] < -walls)
+      throw InputError(path, 0, "contacts/body_a", std::string("contact ").append(std::to_string(k)).append(" names no body or wall"));
+  for (std::size_t k = 0; k < p; ++k)
+    if (s.point_contact[k] < 0 || s.point_contact[k] >= static_cast<std::int64_t>(c) ||
+        (k > 0 && s.point_contact[k] < s.point_contact[k - 1]))
+      throw InputError(path, 0, "contact_points/contact", "not a sorted row index into contacts/");
+}
 }  // namespace
 
 SnapshotData read_snapshot(const std::string& path) {
@@ -282,14 +310,18 @@ SnapshotData read_snapshot(const std::string& path) {
   s.angle = get<double>(file, "bodies/angle", path, 1);
   s.omega = get<double>(file, "bodies/omega", path, 1);
   s.area = get<double>(file, "bodies/area", path, 1);
+  s.mass = get<double>(file, "bodies/mass", path, 1);
   s.contour_offset = get<std::int64_t>(file, "contours/offset", path, 1);
   s.contour = get_xy(file, "contours/xy", path);
   s.wall_a = get_xy(file, "walls/a", path);
   s.wall_b = get_xy(file, "walls/b", path);
+  s.wall_normal = get_xy(file, "walls/normal", path);
+  s.wall_force = get_xy(file, "walls/force", path);
   const std::size_t n = s.kind.size();
   if (s.position.size() != n || s.velocity.size() != n || s.angle.size() != n || s.area.size() != n ||
-      s.omega.size() != n ||
-      s.contour_offset.size() != n + 1 || s.wall_a.size() != s.wall_b.size())
+      s.omega.size() != n || s.mass.size() != n ||
+      s.contour_offset.size() != n + 1 || s.wall_a.size() != s.wall_b.size() ||
+      s.wall_normal.size() != s.wall_a.size() || s.wall_force.size() != s.wall_a.size())
     throw InputError(path, 0, "bodies", "inconsistent array sizes");
   for (std::size_t i = 0; i < n; ++i)
     if (s.contour_offset[i] > s.contour_offset[i + 1] || s.contour_offset[i] < 0)
@@ -308,6 +340,7 @@ SnapshotData read_snapshot(const std::string& path) {
       if (b < 0 || static_cast<std::size_t>(b) >= n || s.kind[b] != static_cast<std::uint8_t>(BodyKind::soft))
         throw InputError(path, 0, "soft/body", "not the index of a soft body");
   }
+  if (H5Lexists(file, "contacts", H5P_DEFAULT) > 0) read_contacts(file, path, s);
   return s;
 }
 

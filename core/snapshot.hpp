@@ -21,13 +21,23 @@ struct SnapshotData {
   std::vector<Vec2> position, velocity;  // [m], [m/s]
   std::vector<double> angle, area;       // [rad], [m^2]
   std::vector<double> omega;             // [rad/s]
+  std::vector<double> mass;              // [kg/m]
   std::vector<std::int64_t> contour_offset;  // N+1
   std::vector<Vec2> contour;             // [m] world contour nodes
   std::vector<Vec2> wall_a, wall_b;      // [m]
+  std::vector<Vec2> wall_normal, wall_force;  // [-] towards the grains, [N/m] of the grains on the wall
   // Soft grains (empty in snapshots without a soft/ group).
   std::vector<std::int32_t> soft_body;
   std::vector<std::int64_t> soft_offset;  // S+1
   std::vector<Vec2> soft_p, soft_v;      // [m], [m/s] nodal parameter positions, velocities
+  // Contact points (contact_points/), each with its pair (contacts/body_a,
+  // body_b; body_b < 0 is wall -(body_b + 1)); force on body_a.
+  bool has_contacts = false;  // the file has contacts/ (every softgrain snapshot does)
+  std::vector<std::int32_t> contact_a, contact_b;
+  std::vector<std::int64_t> point_contact;
+  std::vector<std::int32_t> point_node, point_pass;
+  std::vector<Vec2> point_xy, point_normal, point_force;  // [m], [-], [N/m]
+  std::vector<double> point_depth, point_fn;               // [m], [N/m]
 };
 SnapshotData read_snapshot(const std::string& path);  // InputError on bad files
 

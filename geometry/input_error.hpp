@@ -20,10 +20,12 @@ class InputError : public std::runtime_error {
  private:
   static std::string format(const std::string& f, long line, const std::string& k,
                             const std::string& w) {
+    // append, not "literal" + string: GCC 12 -O2 warns (-Wrestrict, a false
+    // positive) on the inlined operator+ in every file that throws.
     std::string s = f;
-    if (line > 0) s += ":" + std::to_string(line);
-    if (!k.empty()) s += ": " + k;
-    return s + ": " + w;
+    if (line > 0) s.append(":").append(std::to_string(line));
+    if (!k.empty()) s.append(": ").append(k);
+    return s.append(": ").append(w);
   }
   std::string file_, key_;
   long line_;
