@@ -42,6 +42,7 @@ int run_selected(CLI::App& app) {
   if (app.got_subcommand("shapes")) return run_shapes();
   if (app.got_subcommand("pores")) return run_pores();
   if (app.got_subcommand("oedometer")) return run_oedometer();
+  if (app.got_subcommand("analyze")) return run_analyze();
   return 1;
 }
 

@@ -6,10 +6,12 @@ void add_deposit(CLI::App& app);
 void add_shapes(CLI::App& app);
 void add_pores(CLI::App& app);
 void add_oedometer(CLI::App& app);
+void add_analyze(CLI::App& app);
 // Runs the subcommand that was parsed; returns the exit code.
 int run_selected(CLI::App& app);
 int run_deposit();
 int run_shapes();
 int run_pores();
 int run_oedometer();
+int run_analyze();
 }  // namespace sg::app

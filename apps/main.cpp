@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   sg::app::add_shapes(app);
   sg::app::add_pores(app);
   sg::app::add_oedometer(app);
+  sg::app::add_analyze(app);
   try {
     app.parse(argc, argv);
     return sg::app::run_selected(app);

@@ -1,6 +1,7 @@
 #include "core/deposition.hpp"
 
 #include "core/config.hpp"
+#include "core/micromechanics.hpp"
 #include "core/run_output.hpp"
 #include "core/snapshot.hpp"
 #include "core/state_hash.hpp"
@@ -302,7 +303,8 @@ void check_blow_up(const World& w, const DepositionConfig& c, double& max_depth_
 
 std::string timeseries_header() {
   return "time_s,step,kinetic_J,gravity_J,stored_J,elastic_J,damping_J,friction_J,wall_work_J,"
-         "energy_residual_J,kinetic_ratio,unbalanced_ratio,contacts,z,max_depth_m,void_ratio_hull\n";
+         "energy_residual_J,kinetic_ratio,unbalanced_ratio,contacts,z,max_depth_m,void_ratio_hull" +
+         micro_csv_header() + "\n";
 }
 
 std::string timeseries_row(const World& w, const Monitor& m, double d) {
@@ -314,7 +316,7 @@ std::string timeseries_row(const World& w, const Monitor& m, double d) {
   o << w.time() << ',' << w.step_count() << ',' << e.kinetic << ',' << e.gravity << ',' << e.stored
     << ',' << e.elastic << ',' << e.damping << ',' << e.friction << ',' << e.wall_work << ',' << e.residual() << ','
     << m.ke_ratio << ',' << m.ufr << ',' << z.contacts << ',' << z.z << ',' << w.stats().max_depth
-    << ',' << vr.hull << '\n';
+    << ',' << vr.hull << micro_csv_row(micromechanics(contact_network(w))) << '\n';
   return o.str();
 }
 

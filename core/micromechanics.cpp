@@ -81,14 +81,19 @@ Fabric fabric_of(const std::vector<Vec2>& normals) {
   return f;
 }
 
-FabricSet fabric(const ContactNetwork& n) {
+void contact_normals(const ContactNetwork& n, std::vector<Vec2>& all, std::vector<Vec2>& strong,
+                     std::vector<Vec2>& weak) {
   const double mean = force_share(n).mean;
-  std::vector<Vec2> all, strong, weak;
   for (const NetContact& k : n.contacts) {
     if (k.wall()) continue;
     all.push_back(k.normal);
     (k.fn > mean ? strong : weak).push_back(k.normal);
   }
+}
+
+FabricSet fabric(const ContactNetwork& n) {
+  std::vector<Vec2> all, strong, weak;
+  contact_normals(n, all, strong, weak);
   FabricSet s;
   s.all = fabric_of(all);
   s.strong = fabric_of(strong);

@@ -57,6 +57,9 @@ struct FabricSet {
   double strong_fraction = 0;             // [-] of the grain-grain contacts
 };
 FabricSet fabric(const ContactNetwork& n);
+// The grain-grain contact normals: all, strong and weak.
+void contact_normals(const ContactNetwork& n, std::vector<Vec2>& all, std::vector<Vec2>& strong,
+                     std::vector<Vec2>& weak);
 Fabric fabric_of(const std::vector<Vec2>& normals);
 
 // Normalised normal-force PDF (seed 002 fig. 11): density of fn / <fn> over

@@ -1,6 +1,7 @@
 #include "core/oedometer.hpp"
 
 #include "core/config.hpp"
+#include "core/micromechanics.hpp"
 #include "core/snapshot.hpp"
 
 #include <unistd.h>
@@ -179,16 +180,18 @@ OedometerRecord measure(const World& w, const Box& box, const OedometerConfig& c
 
 std::string csv_header() {
   return "time_s,piston_y_m,height_m,strain,sigma_v_Pa,sigma_h_Pa,K0,void_ratio,relative_density,z,"
-         "max_depth_m,inertial_number,kinetic_J,elastic_J,damping_J,friction_J,wall_work_J\n";
+         "max_depth_m,inertial_number,kinetic_J,elastic_J,damping_J,friction_J,wall_work_J" +
+         micro_csv_header() + "\n";
 }
 
-std::string csv_row(const OedometerRecord& r, const EnergyBalance& e) {
+// The micromechanics columns come last (docs/micromechanics.md).
+std::string csv_row(const OedometerRecord& r, const EnergyBalance& e, const std::string& micro) {
   std::ostringstream o;
   o.precision(9);
   o << r.time << ',' << r.piston_y << ',' << r.height << ',' << r.strain << ',' << r.sigma_v << ',' << r.sigma_h
     << ',' << r.k0 << ',' << r.void_ratio << ',' << r.relative_density << ',' << r.z << ',' << r.max_depth << ','
     << r.inertial << ',' << e.kinetic << ',' << e.elastic << ',' << e.damping << ',' << e.friction << ','
-    << e.wall_work << '\n';
+    << e.wall_work << micro << '\n';
   return o.str();
 }
 
@@ -268,7 +271,7 @@ OedometerResult run_oedometer(const OedometerConfig& c, const std::string& packi
     StageTimer rec(w.profile(), Stage::record);
     const OedometerRecord q = measure(w, box, c, h0, d, pk.density);
     r.records.push_back(q);
-    series += csv_row(q, w.energy());
+    series += csv_row(q, w.energy(), micro_csv_row(micromechanics(contact_network(w))));
     r.stop_reason = stop_reason(c, q);
     if (tty) {
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
