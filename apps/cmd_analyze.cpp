@@ -228,6 +228,8 @@ void add_analyze(CLI::App& app) {
 int run_analyze() {
   check_args();
   check_output(args.out);
+  std::error_code ec;
+  if (!fs::is_regular_file(args.input, ec)) throw InputError(args.input, 0, "", "no such file");
   const SnapshotData d = read_snapshot(args.input);
   const ContactNetwork n = contact_network(d, args.input);
   const Micromechanics m = micromechanics(n, args.bin);

@@ -5,12 +5,16 @@
 // each disc contact then carries exactly k_n L delta (no dashpot, no
 // tangential spring yet), so the answers are exact.
 #include "core/micromechanics.hpp"
+#include "core/snapshot.hpp"
+#include "geometry/contour.hpp"
 #include "geometry/polygon.hpp"
 #include "support/scenes.hpp"
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 namespace sg {
@@ -242,6 +246,51 @@ TEST(Micromechanics, ContactTypesAndForceShare) {
   EXPECT_DOUBLE_EQ(sp.rigid_mean_abs, 2.0);
   EXPECT_DOUBLE_EQ(sp.soft_mean_abs, 0.375);
   EXPECT_DOUBLE_EQ(sp.rigid_max_abs, 3.0);
+}
+
+// The snapshot keeps everything the measures need: the network read back
+// from an HDF5 snapshot gives the same answers as the live World.
+TEST(Micromechanics, SnapshotGivesTheSameNetworkAsTheWorld) {
+  SquareLattice L(4, 0.5e-4, 2e-4);
+  const ContactNetwork live = first_step(L.w);
+  const std::string path = (std::filesystem::temp_directory_path() / "softgrain_micro_roundtrip.h5").string();
+  write_snapshot(L.w, path);
+  const ContactNetwork back = contact_network(read_snapshot(path), path);
+  ASSERT_EQ(back.contacts.size(), live.contacts.size());
+  ASSERT_EQ(back.points.size(), live.points.size());
+  const Micromechanics a = micromechanics(live), b = micromechanics(back);
+  EXPECT_EQ(a.coordination.contacts, b.coordination.contacts);
+  EXPECT_EQ(a.coordination.wall_contacts, b.coordination.wall_contacts);
+  EXPECT_DOUBLE_EQ(a.coordination.z_mech, b.coordination.z_mech);
+  EXPECT_NEAR((a.fabric.strong.phi - b.fabric.strong.phi).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((a.lw_all.sigma - b.lw_all.sigma).norm(), 0.0, 1e-12 * a.lw_all.sigma.norm());
+  EXPECT_DOUBLE_EQ(a.walls.k0, b.walls.k0);
+  EXPECT_EQ(a.pdf.density, b.pdf.density);
+}
+
+// Soft-grain shape measures under a prescribed affine deformation: the MLS
+// field reproduces a linear field exactly, so the ring is F times the
+// reference ring; a regular ring has an isotropic second moment, so the area
+// change is det F - 1 and the aspect ratio the ratio of F's principal stretches.
+TEST(Micromechanics, SoftGrainAreaChangeAndAspectRatioUnderAffineStretch) {
+  World w = flat_world();
+  const int s = w.add_soft_shape("rubber", geom::circle_polygon(0.02, 48), mf::SoftMaterial{},
+                                 mf::SoftSettings{0.005});
+  const Vec2 x0(0.1, 0.2);
+  const int body = w.add_soft_body(s, 0, x0, 0);
+  w.initialise();
+  Eigen::Matrix2d F;
+  F << 1.10, 0.0, 0.0, 0.85;  // 10% stretch in x, 15% shortening in y
+  for (Vec2& p : w.soft().p) p = x0 + F * (p - x0);
+  w.detect_contacts();  // contours from the deformed field
+  const ContactNetwork n = contact_network(w);
+  const GrainShape g = grain_shape(n, body, contact_length_per_grain(n));
+  EXPECT_NEAR(g.area_change, F.determinant() - 1, 1e-9);
+  EXPECT_NEAR(g.aspect_ratio, 1.10 / 0.85, 1e-9);
+  EXPECT_EQ(g.contact_length, 0);
+  const SoftDeformation d = soft_deformation(n);
+  EXPECT_EQ(d.count, 1);
+  EXPECT_NEAR(d.area_change_mean, F.determinant() - 1, 1e-9);
 }
 
 }  // namespace
