@@ -245,6 +245,9 @@ int run_analyze() {
                        {"force_chains.png", png(force_chain_figure(n, m))}};
   commit(args.out, files);
   print(m, window);
+  if (n.contacts.empty())
+    std::printf("  note: the snapshot holds no contacts (a state written before its first step, such as an "
+                "oedometer's t1.h5: its packing's final.h5 has the same grains with their contacts)\n");
   std::printf("results in %s/ (summary.json, contacts.csv, grains.csv, force_pdf.csv, fabric_rose.csv, fabric.png, "
               "force_chains.png)\n", args.out.c_str());
   return 0;
