@@ -13,6 +13,7 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -291,6 +292,46 @@ TEST(Micromechanics, SoftGrainAreaChangeAndAspectRatioUnderAffineStretch) {
   const SoftDeformation d = soft_deformation(n);
   EXPECT_EQ(d.count, 1);
   EXPECT_NEAR(d.area_change_mean, F.determinant() - 1, 1e-9);
+}
+
+// Contact types from the body kinds in a World: a soft disc pressed 2 mm
+// into a rigid bar (rigid-soft) and into a second soft disc (soft-soft).
+// The bar contact's length is the chord 2 sqrt(2 r delta) of the penetrating
+// arc, less at most one ring spacing at each end.
+TEST(Micromechanics, SoftContactTypesAndContactLength) {
+  World w = flat_world();
+  const double R = 0.02, delta = 0.002;  // [m]
+  const int ring = 48;                   // ring spacing 2 pi R / 48 = 2.6 mm
+  const int s = w.add_soft_shape("rubber", geom::circle_polygon(R, ring), mf::SoftMaterial{},
+                                 mf::SoftSettings{0.005});
+  const int bar = w.add_polygon_shape("bar", {{-0.05, -0.01}, {0.05, -0.01}, {0.05, 0.01}, {-0.05, 0.01}});
+  w.add_body(bar, 0, {0, 0}, 0);
+  const int a = w.add_soft_body(s, 0, {0, 0.01 + R - delta}, 0);
+  w.add_soft_body(s, 0, {0, 0.01 + 3 * R - 2 * delta}, 0);
+  const ContactNetwork n = first_step(w);
+  const CoordinationStats c = coordination_stats(n);
+  EXPECT_EQ(c.contacts, 2);
+  EXPECT_EQ(c.nc_rs, 1);
+  EXPECT_EQ(c.nc_ss, 1);
+  EXPECT_DOUBLE_EQ(c.z_rs, 2.0 / 3);
+  EXPECT_DOUBLE_EQ(c.z_ss, 2.0 / 2);
+  EXPECT_EQ(c.z_rr, 0);
+  const double chord = 2 * std::sqrt(2 * R * delta), spacing = 2 * std::numbers::pi * R / ring;
+  for (const NetContact& k : n.contacts) {
+    EXPECT_EQ(k.patches, 1);
+    if (k.type != ContactType::rigid_soft) continue;
+    EXPECT_LE(k.length, chord);
+    EXPECT_GE(k.length, chord - 2 * spacing);
+  }
+  EXPECT_GT(contact_length_per_grain(n)[a], 0);
+}
+
+// The run columns: one value per name.
+TEST(Micromechanics, TimeseriesColumnsMatchTheirHeader) {
+  SquareLattice L(3, 1e-4, 1e-4);
+  const std::string header = micro_csv_header(), row = micro_csv_row(micromechanics(first_step(L.w)));
+  EXPECT_EQ(header.front(), ',');
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(row.begin(), row.end(), ','));
 }
 
 }  // namespace
