@@ -1,7 +1,7 @@
 // Love-Weber stress of a static packing against the wall stresses (issue 6).
 // 40 grains (angular polygons and discs, seed-001 contact, frictionless
-// walls), and 16 grains of which 5 are rubber discs, settle under gravity in a 0.3 m wide box until at rest. By the
-// virial theorem the Love-Weber stress of the whole assembly (window = the
+// walls), and 16 grains of which 5 are rubber discs, settle under gravity in
+// a 0.3 m wide box until at rest. By the virial theorem the Love-Weber stress of the whole assembly (window = the
 // box up to the packing's top, height H) then equals
 //   sigma_xx = sigma_h = (left + right) / 2 / H       (side-wall forces), and
 //   sigma_yy = sigma_base * ybar / H                  (base force / width times
