@@ -2,7 +2,8 @@ add_library(softgrain_core
   world.cpp world_soft.cpp
   config.cpp
   deposition.cpp oedometer.cpp
-  measurements.cpp contact_network.cpp micromechanics.cpp
+  measurements.cpp
+  contact_network.cpp micromechanics.cpp
   snapshot.cpp
   run_output.cpp
   state_hash.cpp
