@@ -1,5 +1,6 @@
 #include "core/measurements.hpp"
 
+#include "core/micromechanics.hpp"
 #include "geometry/packing_geometry.hpp"
 
 #include <algorithm>
@@ -83,19 +84,16 @@ VoidRatio void_ratio(const World& w, double d) {
   return r;
 }
 
+// One definition of a contact (core/contact_network.hpp) for every count.
 Coordination coordination(const World& w) {
+  const ContactNetwork n = contact_network(w);
+  const CoordinationStats s = coordination_stats(n);
   Coordination c;
-  std::vector<int> per_body(w.bodies().size(), 0);
-  for (const PairState& p : w.pairs()) {
-    if (p.points.empty()) continue;
-    ++per_body[p.id.a];
-    if (p.id.b >= 0) {
-      ++per_body[p.id.b];
-      ++c.contacts;
-    }
-  }
-  for (int n : per_body) c.rattlers += n < 2;
-  c.z = w.bodies().size() ? 2.0 * c.contacts / static_cast<double>(w.bodies().size()) : 0;
+  c.contacts = s.contacts;
+  c.z = s.z;
+  std::vector<int> with_walls = s.per_grain;
+  for (const NetContact& k : n.contacts) with_walls[k.a] += k.wall();
+  for (int m : with_walls) c.rattlers += m < 2;
   return c;
 }
 

@@ -21,6 +21,8 @@ VoidRatio void_ratio(const World& w, double d);
 
 double packing_surface(const World& w, double d);  // [m]
 
+// The summary counts of the runs; core/micromechanics.hpp has the full set
+// (mechanical Z, contact types, multiple contacts) on the same contacts.
 struct Coordination {
   int contacts = 0;   // body-body pairs in contact
   int rattlers = 0;   // bodies with fewer than 2 contacts (walls included)
