@@ -185,7 +185,7 @@ std::string rose_csv(const ContactNetwork& n) {
   std::ostringstream o;
   o.precision(9);
   o << "angle_deg,all_per_rad,strong_per_rad,weak_per_rad\n";
-  for (int k = 0; k < b; ++k) o << (k + 0.5) * 180.0 / b << ',' << ra[k] << ',' << rs[k] << ',' << rw[k] << '\n';
+  for (int k = 0; k < b; ++k) o << k * 180.0 / b << ',' << ra[k] << ',' << rs[k] << ',' << rw[k] << '\n';
   return o.str();
 }
 

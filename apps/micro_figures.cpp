@@ -26,8 +26,8 @@ double folded(const Vec2& n) {
 std::vector<double> normal_rose(const std::vector<Vec2>& normals, int bins) {
   std::vector<double> d(bins, 0.0);
   if (normals.empty()) return d;
-  const double w = pi / bins;
-  for (const Vec2& n : normals) d[std::min(bins - 1, static_cast<int>(folded(n) / w))] += 1.0 / (normals.size() * w);
+  const double w = pi / bins;  // bins centred on k w, so that 0 and 90 degrees are bin centres
+  for (const Vec2& n : normals) d[static_cast<int>(std::floor(folded(n) / w + 0.5)) % bins] += 1.0 / (normals.size() * w);
   return d;
 }
 
@@ -53,8 +53,8 @@ cv::Mat3b fabric_figure(const ContactNetwork& n, const FabricSet& f, int bins) {
     std::vector<cv::Point> poly;
     for (int half = 0; half < 2; ++half)  // the rose is symmetric: theta and theta + pi
       for (int k = 0; k < bins; ++k) {
-        poly.push_back(at(half * pi + k * w, rose[s][k]));
-        poly.push_back(at(half * pi + (k + 1) * w, rose[s][k]));
+        poly.push_back(at(half * pi + (k - 0.5) * w, rose[s][k]));
+        poly.push_back(at(half * pi + (k + 0.5) * w, rose[s][k]));
       }
     cv::polylines(img, poly, true, colour[s], s == 0 ? 2 : 1, cv::LINE_AA);
     std::vector<cv::Point> fit;

@@ -10,8 +10,9 @@
 
 namespace sg::app {
 
-// Rose histogram of normal directions over [0, pi) in `bins` bins, as a
-// density in 1/rad (each normal n counted once; -n is the same direction).
+// Rose histogram of normal directions over [0, pi) in `bins` bins centred on
+// k pi / bins, as a density in 1/rad (each normal n counted once; -n is the
+// same direction).
 std::vector<double> normal_rose(const std::vector<Vec2>& normals, int bins);
 
 // Polar plot: rose of each set (drawn over [0, 2 pi), symmetric) and the

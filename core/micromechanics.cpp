@@ -81,13 +81,15 @@ Fabric fabric_of(const std::vector<Vec2>& normals) {
   return f;
 }
 
+bool strong_contact(double fn, double mean) { return fn > mean * (1 + 1e-9); }
+
 void contact_normals(const ContactNetwork& n, std::vector<Vec2>& all, std::vector<Vec2>& strong,
                      std::vector<Vec2>& weak) {
   const double mean = force_share(n).mean;
   for (const NetContact& k : n.contacts) {
     if (k.wall()) continue;
     all.push_back(k.normal);
-    (k.fn > mean ? strong : weak).push_back(k.normal);
+    (strong_contact(k.fn, mean) ? strong : weak).push_back(k.normal);
   }
 }
 

@@ -46,7 +46,9 @@ ForceShare force_share(const ContactNetwork& n);
 //   von-Mises-type norm of the principal differences); 0 isotropic, 1 all
 //   normals parallel; half the Rothenburg-Bathurst anisotropy a = 2 (phi1 - phi2);
 //   angle: of the major direction, in (-pi/2, pi/2] [rad].
-// Strong contacts: fn > <fn> (seed 002, Radjai), weak the others.
+// Strong contacts: fn > <fn> (seed 002, Radjai), weak the others; "greater"
+// with a relative margin of 1e-9, so that equal forces (which differ from
+// their mean by round-off) are all weak.
 struct Fabric {
   int count = 0;
   Eigen::Matrix2d phi = Eigen::Matrix2d::Zero();
@@ -57,6 +59,7 @@ struct FabricSet {
   double strong_fraction = 0;             // [-] of the grain-grain contacts
 };
 FabricSet fabric(const ContactNetwork& n);
+bool strong_contact(double fn, double mean);
 // The grain-grain contact normals: all, strong and weak.
 void contact_normals(const ContactNetwork& n, std::vector<Vec2>& all, std::vector<Vec2>& strong,
                      std::vector<Vec2>& weak);

@@ -73,6 +73,7 @@ TEST(Micromechanics, SquareLatticeUnderIsotropicLoad) {
   EXPECT_NEAR(m.fabric.all.phi(1, 1), 0.5, 1e-12);
   EXPECT_NEAR(m.fabric.all.phi(0, 1), 0.0, 1e-12);
   EXPECT_NEAR(m.fabric.all.deviator, 0.0, 1e-12);
+  EXPECT_EQ(m.fabric.strong.count, 0);  // equal forces: none above the mean
   // Every contact carries k_n L delta: the PDF of fn/<fn> is one spike at 1.
   EXPECT_NEAR(m.share.mean, L.force(1e-4), 1e-9 * L.force(1e-4));
   int nonzero = 0;
