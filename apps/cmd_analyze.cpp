@@ -1,6 +1,6 @@
 // softgrain analyze: micromechanics of a snapshot (issue 6; docs/micromechanics.md):
 // summary.json, contacts.csv, grains.csv, force_pdf.csv, fabric_rose.csv,
-// fabric.png, force_chains.png. Everything is computed and rendered in memory
+// fabric.png, force_pdf.png, force_chains.png. Everything is computed and rendered in memory
 // first, written to OUT.tmp-PID and renamed to OUT, so bad input or a failure
 // leaves no half-written OUT.
 #include "apps/commands.hpp"
@@ -242,6 +242,7 @@ int run_analyze() {
                        {"force_pdf.csv", pdf_csv(m.pdf)},
                        {"fabric_rose.csv", rose_csv(n)},
                        {"fabric.png", png(fabric_figure(n, m.fabric, args.rose_bins))},
+                       {"force_pdf.png", png(force_pdf_figure(m.pdf))},
                        {"force_chains.png", png(force_chain_figure(n, m))}};
   commit(args.out, files);
   print(m, window);
@@ -249,7 +250,7 @@ int run_analyze() {
     std::printf("  note: the snapshot holds no contacts (a state written before its first step, such as an "
                 "oedometer's t1.h5: its packing's final.h5 has the same grains with their contacts)\n");
   std::printf("results in %s/ (summary.json, contacts.csv, grains.csv, force_pdf.csv, fabric_rose.csv, fabric.png, "
-              "force_chains.png)\n", args.out.c_str());
+              "force_pdf.png, force_chains.png)\n", args.out.c_str());
   return 0;
 }
 

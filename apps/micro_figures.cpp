@@ -1,5 +1,7 @@
 #include "apps/micro_figures.hpp"
 
+#include "apps/plot.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -116,6 +118,26 @@ cv::Mat3b force_chain_figure(const ContactNetwork& n, const Micromechanics& m, i
                              "red rigid-soft, blue soft-soft", n.time, mean);
   label(img, t, {10, img.rows - 14}, 0.42);
   return img;
+}
+
+cv::Mat3b force_pdf_figure(const ForcePdf& p) {
+  Series s{"grain-grain contacts", {0}, {0}, palette(0), false};
+  double top = 0;
+  for (std::size_t k = 0; k < p.density.size(); ++k) {  // bins centred on k w, bin 0 from 0
+    const double x0 = std::max(0.0, (k - 0.5) * p.bin), x1 = (k + 0.5) * p.bin;
+    s.x.insert(s.x.end(), {x0, x1});
+    s.y.insert(s.y.end(), {p.density[k], p.density[k]});
+    top = std::max(top, p.density[k]);
+  }
+  s.x.push_back(s.x.back());
+  s.y.push_back(0);
+  Axes a;
+  a.title = "Normal-force PDF";
+  a.xlabel = "fn / <fn>";
+  a.ylabel = "probability density";
+  a.x1 = std::max(1.0, (p.density.size() + 0.5) * p.bin);
+  a.y1 = top > 0 ? 1.1 * top : 1;
+  return line_plot(a, {s});
 }
 
 }  // namespace sg::app

@@ -24,4 +24,7 @@ cv::Mat3b fabric_figure(const ContactNetwork& n, const FabricSet& f, int bins = 
 // (rigid-rigid black, rigid-soft red, soft-soft blue). At most max_side px.
 cv::Mat3b force_chain_figure(const ContactNetwork& n, const Micromechanics& m, int max_side = 1200);
 
+// Step plot of the normal-force PDF against fn / <fn> (seed 002 fig. 11).
+cv::Mat3b force_pdf_figure(const ForcePdf& p);
+
 }  // namespace sg::app

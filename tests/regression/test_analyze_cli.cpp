@@ -87,7 +87,7 @@ TEST(AnalyzeCli, SquareLatticeSnapshot) {
   EXPECT_EQ(lines(slurp(out + "/grains.csv")), 1 + n * n);
   // The PDF is one spike: the row at fn/<fn> = 1 holds density 1 / bin.
   EXPECT_NE(slurp(out + "/force_pdf.csv").find("\n1,10\n"), std::string::npos);
-  for (const char* png : {"fabric.png", "force_chains.png"})
+  for (const char* png : {"fabric.png", "force_pdf.png", "force_chains.png"})
     EXPECT_EQ(slurp(out + "/" + png).substr(1, 3), "PNG") << png;
   // An existing output directory needs --force and is left as it was.
   const CliResult again = sg::test::run_cli("analyze " + snap + " -o " + out);
