@@ -33,6 +33,38 @@ std::vector<double> normal_rose(const std::vector<Vec2>& normals, int bins) {
   return d;
 }
 
+namespace {
+// Polar frame of the rose: centre and scale [px per 1/rad].
+struct Polar {
+  cv::Point2d c;
+  double R;
+  cv::Point at(double t, double rho) const {
+    return {cvRound(c.x + R * rho * std::cos(t)), cvRound(c.y - R * rho * std::sin(t))};
+  }
+};
+
+// One set: its rose (bins centred on k w, drawn at theta and theta + pi) and
+// the dashed second-order curve of its fabric.
+void draw_set(cv::Mat3b& img, const Polar& p, const std::vector<double>& rose, const Fabric& f, const cv::Scalar& c,
+              int thickness) {
+  const int bins = static_cast<int>(rose.size());
+  const double w = pi / bins;
+  std::vector<cv::Point> poly;
+  for (int half = 0; half < 2; ++half)
+    for (int k = 0; k < bins; ++k) {
+      poly.push_back(p.at(half * pi + (k - 0.5) * w, rose[k]));
+      poly.push_back(p.at(half * pi + (k + 0.5) * w, rose[k]));
+    }
+  cv::polylines(img, poly, true, c, thickness, cv::LINE_AA);
+  std::vector<cv::Point> fit;
+  for (int k = 0; k <= 360; ++k) {
+    const double t = k * pi / 180;
+    fit.push_back(p.at(t, f.count ? (1 + 2 * f.deviator * std::cos(2 * (t - f.angle))) / pi : 0));
+  }
+  for (std::size_t k = 0; k + 1 < fit.size(); k += 2) cv::line(img, fit[k], fit[k + 1], c, 1, cv::LINE_AA);
+}
+}  // namespace
+
 cv::Mat3b fabric_figure(const ContactNetwork& n, const FabricSet& f, int bins) {
   std::vector<Vec2> all, strong, weak;
   contact_normals(n, all, strong, weak);
@@ -44,28 +76,12 @@ cv::Mat3b fabric_figure(const ContactNetwork& n, const FabricSet& f, int bins) {
   for (const auto& r : rose)
     for (double v : r) top = std::max(top, v);
   cv::Mat3b img(700, 640, cv::Vec3b(255, 255, 255));
-  const cv::Point2d c(320, 370);
-  const double R = 260 / top;  // [px per 1/rad]
-  for (int k = 1; k <= 4; ++k) cv::circle(img, c, cvRound(k * 65.0), cv::Scalar(215, 215, 215), 1, cv::LINE_AA);
+  const Polar p{{320, 370}, 260 / top};
+  for (int k = 1; k <= 4; ++k) cv::circle(img, p.c, cvRound(k * 65.0), cv::Scalar(215, 215, 215), 1, cv::LINE_AA);
   cv::line(img, {40, 370}, {600, 370}, cv::Scalar(200, 200, 200));
   cv::line(img, {320, 90}, {320, 650}, cv::Scalar(200, 200, 200));
-  auto at = [&](double t, double rho) { return cv::Point(cvRound(c.x + R * rho * std::cos(t)), cvRound(c.y - R * rho * std::sin(t))); };
-  const double w = pi / bins;
   for (int s = 0; s < 3; ++s) {
-    std::vector<cv::Point> poly;
-    for (int half = 0; half < 2; ++half)  // the rose is symmetric: theta and theta + pi
-      for (int k = 0; k < bins; ++k) {
-        poly.push_back(at(half * pi + (k - 0.5) * w, rose[s][k]));
-        poly.push_back(at(half * pi + (k + 0.5) * w, rose[s][k]));
-      }
-    cv::polylines(img, poly, true, colour[s], s == 0 ? 2 : 1, cv::LINE_AA);
-    std::vector<cv::Point> fit;
-    const double a = 2 * fab[s]->deviator;
-    for (int k = 0; k <= 360; ++k) {
-      const double t = k * pi / 180;
-      fit.push_back(at(t, fab[s]->count ? (1 + a * std::cos(2 * (t - fab[s]->angle))) / pi : 0));
-    }
-    for (std::size_t k = 0; k + 1 < fit.size(); k += 2) cv::line(img, fit[k], fit[k + 1], colour[s], 1, cv::LINE_AA);
+    draw_set(img, p, rose[s], *fab[s], colour[s], s == 0 ? 2 : 1);
     char b[160];
     std::snprintf(b, sizeof b, "%s: N = %d, phi1 - phi2 = %.3f, major at %.1f deg", name[s], fab[s]->count,
                   fab[s]->deviator, fab[s]->angle * 180 / pi);
@@ -73,7 +89,7 @@ cv::Mat3b fabric_figure(const ContactNetwork& n, const FabricSet& f, int bins) {
   }
   label(img, "Contact-normal rose (density, 1/rad; dashed: 2nd-order fabric fit)", {20, 25}, 0.5);
   char b[64];
-  std::snprintf(b, sizeof b, "outer circle %.3g / rad", 4 * 65.0 / R);
+  std::snprintf(b, sizeof b, "outer circle %.3g / rad", 4 * 65.0 / p.R);
   label(img, b, {440, 690}, 0.42);
   return img;
 }
