@@ -10,6 +10,7 @@ void add_sweep(CLI::App& app);
 void add_render(CLI::App& app);
 void add_export_vtk(CLI::App& app);
 void add_config_reference(CLI::App& app);
+void add_analyze(CLI::App& app);
 // Runs the subcommand that was parsed; returns the exit code.
 int run_selected(CLI::App& app);
 int run_deposit();
@@ -20,4 +21,5 @@ int run_sweep_command();
 int run_render();
 int run_export_vtk();
 int run_config_reference();
+int run_analyze();
 }  // namespace sg::app

@@ -3,6 +3,7 @@
 #include "core/blowup.hpp"
 #include "core/checkpoint.hpp"
 #include "core/config.hpp"
+#include "core/micromechanics.hpp"
 #include "core/run_output.hpp"
 #include "core/signals.hpp"
 #include "core/snapshot.hpp"
@@ -296,7 +297,8 @@ Monitor equilibrium_measures(const World& w, double scale) {
 
 std::string timeseries_header() {
   return "time_s,step,kinetic_J,gravity_J,stored_J,elastic_J,damping_J,friction_J,wall_work_J,"
-         "energy_residual_J,kinetic_ratio,unbalanced_ratio,contacts,z,max_depth_m,void_ratio_hull\n";
+         "energy_residual_J,kinetic_ratio,unbalanced_ratio,contacts,z,max_depth_m,void_ratio_hull" +
+         micro_csv_header() + "\n";
 }
 
 std::string timeseries_row(const World& w, const Monitor& m, double d) {
@@ -308,7 +310,7 @@ std::string timeseries_row(const World& w, const Monitor& m, double d) {
   o << w.time() << ',' << w.step_count() << ',' << e.kinetic << ',' << e.gravity << ',' << e.stored
     << ',' << e.elastic << ',' << e.damping << ',' << e.friction << ',' << e.wall_work << ',' << e.residual() << ','
     << m.ke_ratio << ',' << m.ufr << ',' << z.contacts << ',' << z.z << ',' << w.stats().max_depth
-    << ',' << vr.hull << '\n';
+    << ',' << vr.hull << micro_csv_row(micromechanics(contact_network(w))) << '\n';
   return o.str();
 }
 
