@@ -1,5 +1,6 @@
 #include "apps/commands.hpp"
 #include "apps/mpi_farm.hpp"
+#include "apps/run_figures.hpp"
 #include "core/sweep.hpp"
 
 #include <cstdio>
@@ -9,7 +10,7 @@ namespace sg::app {
 namespace {
 struct SweepArgs {
   std::string config, out = "runs/sweep";
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, plot = false;
   int jobs = -1;
 } args;
 }  // namespace
@@ -23,6 +24,7 @@ void add_sweep(CLI::App& app) {
   cmd->add_option("-j,--jobs", args.jobs, "runs at once (default: sweep.jobs, 0 = one per core)");
   cmd->add_flag("--force", args.force, "overwrite a non-empty output directory");
   cmd->add_flag("-q,--quiet", args.quiet, "no line per finished run on stderr");
+  cmd->add_flag("--plot", args.plot, "also write void_ratio.png: mean e +- std against the limits axis (else the first)");
 }
 
 int run_sweep_command() {
@@ -40,8 +42,15 @@ int run_sweep_command() {
   for (const SweepLimits& l : r.limits)
     if (l.valid) std::printf("  e_min %.4f (%s = %s), e_max %.4f (%s = %s)\n", l.e_min, s.limits_over.c_str(),
                              l.at_min.c_str(), l.e_max, s.limits_over.c_str(), l.at_max.c_str());
-  std::printf("results in %s/ (runs.csv, sweep.csv%s, summary.json, runs/)\n", args.out.c_str(),
-              s.limits_over.empty() ? "" : ", limits.csv");
+  const bool plot = args.plot && !s.grid.empty();
+  if (plot) {
+    std::vector<std::string> axes;
+    for (const SweepAxis& a : s.grid) axes.push_back(a.key);
+    const std::string x = s.limits_over.empty() ? axes.front() : s.limits_over;
+    write_png(sweep_figure(args.out + "/sweep.csv", axes, x, s.limits_measure), args.out + "/void_ratio.png", true);
+  }
+  std::printf("results in %s/ (runs.csv, sweep.csv%s, summary.json, runs/%s)\n", args.out.c_str(),
+              s.limits_over.empty() ? "" : ", limits.csv", plot ? ", void_ratio.png" : "");
   return r.failed > 0 ? 6 : 0;  // 6: finished, some runs failed (5 is a signal stop)
 }
 

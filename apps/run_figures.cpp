@@ -19,6 +19,7 @@ std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> v;
   std::stringstream s(line);
   for (std::string f; std::getline(s, f, ',');) v.push_back(f);
+  if (!line.empty() && line.back() == ',') v.emplace_back();  // an empty last cell
   return v;
 }
 
@@ -110,6 +111,47 @@ cv::Mat3b oedometer_figure(const std::string& csv) {
   cv::Mat3b m;
   cv::hconcat(std::vector<cv::Mat>{e, k, z}, m);
   return m;
+}
+
+cv::Mat3b sweep_figure(const std::string& csv, const std::vector<std::string>& axes, const std::string& x_key,
+                       const std::string& measure) {
+  const auto t = read_csv_columns(csv);
+  const std::vector<double>& x = column(t, x_key, csv);
+  const std::vector<double>& mean = column(t, "e_" + measure + "_mean", csv);
+  const std::vector<double>& sd = column(t, "e_" + measure + "_std", csv);
+  // One curve per combination of the other axes, in row order.
+  std::map<std::vector<double>, std::size_t> curve_of;
+  std::vector<Series> s;
+  for (std::size_t r = 0; r < x.size(); ++r) {
+    std::vector<double> key;
+    std::string label;
+    for (const std::string& a : axes)
+      if (a != x_key) {
+        key.push_back(column(t, a, csv)[r]);
+        std::ostringstream l;
+        l << (label.empty() ? "" : ", ") << a.substr(a.rfind('.') + 1) << " " << key.back();
+        label += l.str();
+      }
+    auto [it, fresh] = curve_of.try_emplace(key, s.size());
+    if (fresh) {
+      const cv::Scalar c = palette(static_cast<int>(s.size() / 3));
+      s.push_back({label.empty() ? "mean" : label, {}, {}, c, false});
+      s.push_back({"", {}, {}, c, true});  // mean + std
+      s.push_back({"", {}, {}, c, true});  // mean - std
+    }
+    const double d = std::isfinite(sd[r]) ? sd[r] : 0;
+    for (int k = 0; k < 3; ++k) {
+      s[it->second + k].x.push_back(x[r]);
+      s[it->second + k].y.push_back(mean[r] + (k == 0 ? 0 : k == 1 ? d : -d));
+    }
+  }
+  Axes a{"void ratio (" + measure + "), mean and +-1 std over seeds", x_key, "e"};
+  range(x, a.x0, a.x1);
+  std::vector<double> all;
+  for (const Series& c : s) all.insert(all.end(), c.y.begin(), c.y.end());
+  range(all, a.y0, a.y1);
+  a.legend_low = true;
+  return line_plot(a, s, {640, 480});
 }
 
 void write_png(const cv::Mat& m, const std::string& out, bool force) {

@@ -22,6 +22,12 @@ cv::Mat3b deposition_figure(const std::string& csv_path, double kinetic_limit);
 // against sigma_v.
 cv::Mat3b oedometer_figure(const std::string& csv_path);
 
+// sweep.csv of `softgrain sweep`: the mean void ratio (measure: hull or
+// window) against the numeric axis x_key, one curve per combination of the
+// other axes, dashed at mean +- one sample std (seed 001 fig. 2).
+cv::Mat3b sweep_figure(const std::string& csv_path, const std::vector<std::string>& axes, const std::string& x_key,
+                       const std::string& measure);
+
 // Encodes m as PNG and writes it atomically; InputError if out exists and not force.
 void write_png(const cv::Mat& m, const std::string& out, bool force);
 

@@ -39,8 +39,9 @@ TEST(SweepCli, AFailedRunIsReportedAndTheOthersFinish) {
                                 "\"safety.max_depth_fraction\" = [0.05, 1e-7]\n");
   const std::string out = tmp("fail_out");
   fs::remove_all(out);
-  const sg::test::CliResult r = sg::test::run_cli("sweep " + cfg + " -o " + out + " -q");
+  const sg::test::CliResult r = sg::test::run_cli("sweep " + cfg + " -o " + out + " -q --plot");
   EXPECT_EQ(r.code, 6) << r.out;
+  EXPECT_GT(fs::file_size(out + "/void_ratio.png"), 1000u);  // the figure of sweep.csv
   EXPECT_NE(r.out.find("2 runs, 1 in equilibrium, 1 failed"), std::string::npos) << r.out;
   const std::string runs = slurp(out + "/runs.csv");
   EXPECT_NE(runs.find("max_depth_fraction0.05_seed1,0.05,1,ok,1,"), std::string::npos) << runs;
