@@ -1,6 +1,7 @@
 #include "apps/commands.hpp"
 #include "apps/run_figures.hpp"
 #include "core/oedometer.hpp"
+#include "core/signals.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -26,6 +27,7 @@ void add_oedometer(CLI::App& app) {
 
 int run_oedometer() {
   const OedometerConfig c = args.config.empty() ? OedometerConfig{} : read_oedometer_config(args.config);
+  const StopSignals stop;  // SIGINT/SIGTERM: the record so far, then exit 5
   const OedometerResult r = sg::run_oedometer(c, args.packing, {args.out, args.force, !args.quiet});
   const OedometerRecord& t1 = r.records.front();
   const OedometerRecord& t2 = r.records.back();

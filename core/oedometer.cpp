@@ -1,5 +1,8 @@
 #include "core/oedometer.hpp"
 
+#include "core/blowup.hpp"
+#include "core/signals.hpp"
+
 #include "core/config.hpp"
 #include "core/micromechanics.hpp"
 #include "core/snapshot.hpp"
@@ -216,13 +219,25 @@ std::string stop_reason(const OedometerConfig& c, const OedometerRecord& r) {
   return "";
 }
 
-void check_depth(const World& w, const OedometerConfig& c, double d) {
-  if (w.stats().max_depth <= c.max_depth_fraction * d) return;
-  std::ostringstream o;
-  o << "penetration " << w.stats().max_depth << " m exceeds safety.max_depth_fraction * d = "
-    << c.max_depth_fraction * d << " m at t = " << w.time() << " s (sigma_v too high for contact.kn; "
-    << "stop earlier with stop.max_stress or raise contact.kn)";
-  throw SimulationError(o.str());
+// Blow-up limits of the oedometer (core/blowup.hpp): the deposition's, with
+// the piston as the lid of the region and its work as the energy put in.
+BlowUpLimits blow_up_limits(const World& w, const Box& box, const OedometerConfig& c, double d, double pe_ref) {
+  const double x0 = w.walls()[box.left].a.x();
+  double weight = 0;  // [N/m] sum of m g: its 1e-3 d is the round-off allowance on the energy check
+  for (std::size_t i = 0; i < w.bodies().size(); ++i) weight += w.bodies().mass[i] * 9.81;
+  BlowUpLimits l;
+  l.max_depth = c.max_depth_fraction * d;
+  l.lo = Vec2(x0 - d, box.base - d);
+  l.hi = Vec2(x0 + box.width + d, w.walls()[box.lid].a.y() + d);
+  l.energy_floor = 1e-3 * weight * d;
+  l.pe_ref = pe_ref;
+  return l;
+}
+
+void stop_if_blown_up(const Diagnosis& dg, const RunDirectory& dir, const std::string& series) {
+  if (!dg) return;
+  dir.write("timeseries.csv", series);  // what led up to it
+  throw SimulationError(dg.message + "; timeseries.csv written (the oedometer keeps no checkpoint: rerun it)");
 }
 
 Json summary_json(const OedometerConfig& c, const std::string& packing, const OedometerResult& r, const World& w) {
@@ -275,10 +290,22 @@ OedometerResult run_oedometer(const OedometerConfig& c, const std::string& packi
   double next_out = 0, e_start = 0;
   const bool tty = o.progress && isatty(fileno(stderr));
   double last_progress = -1;
+  double pe_start = NAN;
   while (w.time() < c.max_time) {
-    w.step();
-    if (w.step_count() == 1) e_start = w.energy().total();
-    check_depth(w, c, d);
+    try {
+      w.step();
+    } catch (const std::domain_error& e) {  // an inverted soft grain
+      stop_if_blown_up(diagnose_inverted(w, e.what()), dir, series);
+    }
+    if (w.step_count() == 1) e_start = w.energy().total(), pe_start = w.energy().gravity;
+    stop_if_blown_up(diagnose(w, blow_up_limits(w, box, c, d, pe_start)), dir, series);
+    if (stop_requested()) {  // SIGINT/SIGTERM: the record so far, then exit 5 (apps/main.cpp)
+      dir.write("timeseries.csv", series);
+      write_snapshot(w, dir.file("snapshots/t2.h5"));
+      throw RunInterrupted("interrupted at step " + std::to_string(w.step_count()) + " (t = " +
+                           std::to_string(w.time()) + " s); timeseries.csv and snapshots/t2.h5 hold the run so far "
+                           "(the oedometer keeps no checkpoint: rerun it to finish)");
+    }
     r.max_depth_run = std::max(r.max_depth_run, w.stats().max_depth);
     if (w.time() < next_out) continue;
     next_out += c.output_interval;
