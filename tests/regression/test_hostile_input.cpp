@@ -145,7 +145,10 @@ TEST(HostileInput, Snapshots) {
 }
 
 TEST(HostileInput, Images) {
-  const std::string png_header("\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\x10\0\0\0\x10\0\x08\0\0\0\0", 33);
+  // The signature and the start of an IHDR chunk, cut before its end (the
+  // length from the array: ASan caught a fixed 33 reading past it).
+  static const char header[] = "\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\x10\0\0\0\x10\0\x08\0\0\0\0";
+  const std::string png_header(header, sizeof header - 1);
   const std::vector<std::pair<std::string, std::string>> corpus = {
       {"garbage", random_bytes(3000, 4)},
       {"empty", ""},

@@ -123,13 +123,14 @@ TEST(ProcessPool, AFailedOrCrashedRunLeavesTheOthersAlone) {
   for (int i = 0; i < 6; ++i) {
     std::function<int()> body = [i] { return i; };
     if (i == 2) body = []() -> int { throw InputError("x.toml", 3, "k", "bad"); };
-    if (i == 4) body = []() -> int { std::raise(SIGSEGV); return 0; };
+    // A crash: SIGKILL, which no sanitizer intercepts (ASan turns a SIGSEGV into exit 1).
+    if (i == 4) body = []() -> int { std::raise(SIGKILL); return 0; };
     tasks.push_back({body, dir + "/task" + std::to_string(i) + ".log"});
   }
   int calls = 0;
   const std::vector<int> codes = run_processes(tasks, 2, [&](std::size_t, int) { ++calls; });
   EXPECT_EQ(calls, 6);
-  EXPECT_EQ(codes, (std::vector<int>{0, 1, 2, 3, 128 + SIGSEGV, 5}));
+  EXPECT_EQ(codes, (std::vector<int>{0, 1, 2, 3, 128 + SIGKILL, 5}));
   std::ifstream log(dir + "/task2.log");
   std::string line;
   std::getline(log, line);
