@@ -82,8 +82,11 @@ TEST(SweepCli, MpiSweepOfFourRunsMatchesTheLocalSweep) {
   fs::remove_all(farm);
   const sg::test::CliResult a = sg::test::run_cli("sweep " + cfg + " -o " + local + " -q");
   EXPECT_EQ(a.code, 6) << a.out;  // two runs stop at their penetration bound
+  // detect_leaks=0: Open MPI keeps ~120 kB from MPI_Init to exit, which
+  // LeakSanitizer reports as leaks in libmpi (asan preset); no effect otherwise.
   const std::string mpirun =
-      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader mpirun -np 2 --oversubscribe ";
+      "ASAN_OPTIONS=detect_leaks=0 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader "
+      "mpirun -np 2 --oversubscribe ";
   const std::string cmd = mpirun + SOFTGRAIN_BINARY + " sweep " + cfg + " -o " + farm + " -q > " + tmp("mpi.log") + " 2>&1";
   const int status = std::system(cmd.c_str());
   const std::string log = slurp(tmp("mpi.log"));
