@@ -221,10 +221,10 @@ std::string stop_reason(const OedometerConfig& c, const OedometerRecord& r) {
 
 // Blow-up limits of the oedometer (core/blowup.hpp): the deposition's, with
 // the piston as the lid of the region and its work as the energy put in.
-BlowUpLimits blow_up_limits(const World& w, const Box& box, const OedometerConfig& c, double d, double pe_ref) {
+// weight [N/m]: sum of m g, whose 1e-3 d is the round-off allowance on the energy check.
+BlowUpLimits blow_up_limits(const World& w, const Box& box, const OedometerConfig& c, double d, double pe_ref,
+                            double weight) {
   const double x0 = w.walls()[box.left].a.x();
-  double weight = 0;  // [N/m] sum of m g: its 1e-3 d is the round-off allowance on the energy check
-  for (std::size_t i = 0; i < w.bodies().size(); ++i) weight += w.bodies().mass[i] * 9.81;
   BlowUpLimits l;
   l.max_depth = c.max_depth_fraction * d;
   l.lo = Vec2(x0 - d, box.base - d);
@@ -290,7 +290,8 @@ OedometerResult run_oedometer(const OedometerConfig& c, const std::string& packi
   double next_out = 0, e_start = 0;
   const bool tty = o.progress && isatty(fileno(stderr));
   double last_progress = -1;
-  double pe_start = NAN;
+  double pe_start = NAN, weight = 0;
+  for (std::size_t i = 0; i < w.bodies().size(); ++i) weight += w.bodies().mass[i] * 9.81;
   while (w.time() < c.max_time) {
     try {
       w.step();
@@ -298,7 +299,7 @@ OedometerResult run_oedometer(const OedometerConfig& c, const std::string& packi
       stop_if_blown_up(diagnose_inverted(w, e.what()), dir, series);
     }
     if (w.step_count() == 1) e_start = w.energy().total(), pe_start = w.energy().gravity;
-    stop_if_blown_up(diagnose(w, blow_up_limits(w, box, c, d, pe_start)), dir, series);
+    stop_if_blown_up(diagnose(w, blow_up_limits(w, box, c, d, pe_start, weight)), dir, series);
     if (stop_requested()) {  // SIGINT/SIGTERM: the record so far, then exit 5 (apps/main.cpp)
       dir.write("timeseries.csv", series);
       write_snapshot(w, dir.file("snapshots/t2.h5"));
