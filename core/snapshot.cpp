@@ -12,74 +12,16 @@
 namespace sg {
 namespace {
 
-// RAII for HDF5 ids: closes with the matching H5?close.
-struct Id {
-  hid_t id;
-  herr_t (*close)(hid_t);
-  Id(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
-  ~Id() { if (id >= 0) close(id); }
-  Id(const Id&) = delete;
-  Id& operator=(const Id&) = delete;
-  operator hid_t() const { return id; }
-};
-
-void check(herr_t e, const char* what) {
-  if (e < 0) throw std::runtime_error(std::string("HDF5: cannot write ") + what);
-}
-
-template <class T> hid_t h5type();
-template <> hid_t h5type<double>() { return H5T_NATIVE_DOUBLE; }
-template <> hid_t h5type<std::int32_t>() { return H5T_NATIVE_INT32; }
-template <> hid_t h5type<std::int64_t>() { return H5T_NATIVE_INT64; }
-template <> hid_t h5type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
-
-// No object timestamps: the same state must give byte-identical files.
-hid_t untimed(hid_t plist_class) {
-  hid_t q = H5Pcreate(plist_class);
-  H5Pset_obj_track_times(q, false);
-  return q;
-}
-hid_t dataset_plist() {
-  static hid_t p = untimed(H5P_DATASET_CREATE);
-  return p;
-}
-hid_t group_plist() {
-  static hid_t p = untimed(H5P_GROUP_CREATE);
-  return p;
-}
-
-template <class T>
-void put(hid_t loc, const char* name, const std::vector<T>& v, hsize_t cols = 1) {
-  hsize_t dims[2] = {cols > 1 ? v.size() / cols : v.size(), cols};
-  Id space(H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr), H5Sclose);
-  Id set(H5Dcreate2(loc, name, h5type<T>(), space, H5P_DEFAULT, dataset_plist(), H5P_DEFAULT), H5Dclose);
-  if (set < 0) throw std::runtime_error(std::string("HDF5: cannot create ") + name);
-  if (!v.empty()) check(H5Dwrite(set, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), name);
-}
-
-void put_xy(hid_t loc, const char* name, const std::vector<Vec2>& v) {
-  std::vector<double> flat;
-  flat.reserve(2 * v.size());
-  for (const Vec2& p : v) flat.push_back(p.x()), flat.push_back(p.y());
-  put(loc, name, flat, 2);
-}
-
-template <class T> void attr(hid_t loc, const char* name, T value) {
-  Id space(H5Screate(H5S_SCALAR), H5Sclose);
-  Id a(H5Acreate2(loc, name, h5type<T>(), space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  check(H5Awrite(a, h5type<T>(), &value), name);
-}
-
-void attr_str(hid_t loc, const char* name, const std::string& s) {
-  Id type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type, s.size() + 1);
-  Id space(H5Screate(H5S_SCALAR), H5Sclose);
-  Id a(H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  check(H5Awrite(a, type, s.c_str()), name);
-}
+// The writer helpers of core/h5io (RAII ids, untimed groups and datasets:
+// the same state gives byte-identical files).
+using h5::Id;
+using h5::attr;
+using h5::attr_str;
+using h5::put;
+using h5::put_xy;
 
 void write_bodies(const World& w, hid_t file) {
-  Id g(H5Gcreate2(file, "bodies", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  Id g(h5::create_group(file, "bodies"), H5Gclose);
   const Bodies& b = w.bodies();
   std::vector<std::uint8_t> kind;
   std::vector<double> area;
@@ -100,7 +42,7 @@ void write_bodies(const World& w, hid_t file) {
 }
 
 void write_contours(const World& w, hid_t file) {
-  Id g(H5Gcreate2(file, "contours", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  Id g(h5::create_group(file, "contours"), H5Gclose);
   std::vector<std::int64_t> off{0};
   std::vector<Vec2> xy;
   for (std::size_t i = 0; i < w.bodies().size(); ++i) {
@@ -113,7 +55,7 @@ void write_contours(const World& w, hid_t file) {
 }
 
 void write_shapes(const World& w, hid_t file) {
-  Id g(H5Gcreate2(file, "shapes", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  Id g(h5::create_group(file, "shapes"), H5Gclose);
   std::vector<std::int64_t> off{0};
   std::vector<Vec2> xy;
   std::vector<double> radius;
@@ -130,7 +72,7 @@ void write_shapes(const World& w, hid_t file) {
 // Soft grains: their nodal parameters and velocities (the field, for a
 // restart or a stress plot) and the material of each soft shape.
 void write_soft(const World& w, hid_t file) {
-  Id g(H5Gcreate2(file, "soft", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  Id g(h5::create_group(file, "soft"), H5Gclose);
   const SoftBodies& s = w.soft();
   std::vector<std::int64_t> off(s.node_start.begin(), s.node_start.end());
   put(g, "body", s.body);
@@ -145,7 +87,7 @@ void write_soft(const World& w, hid_t file) {
     rho.push_back(sh.model->material().density);
     h.push_back(sh.model->spacing());
   }
-  Id gs(H5Gcreate2(file, "soft_shapes", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  Id gs(h5::create_group(file, "soft_shapes"), H5Gclose);
   put(gs, "E", E);
   put(gs, "nu", nu);
   put(gs, "density", rho);
@@ -153,7 +95,7 @@ void write_soft(const World& w, hid_t file) {
 }
 
 void write_walls(const World& w, hid_t file) {
-  Id g(H5Gcreate2(file, "walls", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  Id g(h5::create_group(file, "walls"), H5Gclose);
   std::vector<Vec2> a, b, n, v, f;
   for (const Wall& wl : w.walls()) {
     a.push_back(wl.a), b.push_back(wl.b), n.push_back(wl.normal);
@@ -167,7 +109,7 @@ void write_walls(const World& w, hid_t file) {
 }
 
 void write_contacts(const World& w, hid_t file) {
-  Id g(H5Gcreate2(file, "contacts", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  Id g(h5::create_group(file, "contacts"), H5Gclose);
   std::vector<std::int32_t> a, b, npts, node, pass;
   std::vector<Vec2> force, cpoint, cnormal, point, normal, pforce;
   std::vector<double> depth, fn;
@@ -195,7 +137,7 @@ void write_contacts(const World& w, hid_t file) {
   put_xy(g, "force", force);
   put_xy(g, "point", cpoint);
   put_xy(g, "normal", cnormal);
-  Id gp(H5Gcreate2(file, "contact_points", H5P_DEFAULT, group_plist(), H5P_DEFAULT), H5Gclose);
+  Id gp(h5::create_group(file, "contact_points"), H5Gclose);
   put(gp, "contact", pair_of_point);
   put(gp, "node", node);
   put(gp, "pass", pass);
@@ -249,7 +191,7 @@ std::vector<T> get(hid_t file, const std::string& path, const std::string& fname
   if (dims[0] > (hsize_t(1) << 40) || count * H5Tget_size(ftype) > H5Dget_storage_size(set))
     h5::fail(fname, path, "truncated or damaged dataset");  // out of line: GCC 12 -Wrestrict
   std::vector<T> v(count);
-  if (!v.empty() && H5Dread(set, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+  if (!v.empty() && H5Dread(set, h5::type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     throw InputError(fname, 0, path, "cannot read");
   return v;
 }
