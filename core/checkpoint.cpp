@@ -12,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <filesystem>
 #include <stdexcept>
 
@@ -34,6 +35,14 @@ void ProtocolState::set(const std::string& name, double v) {
   values.emplace_back(name, v);
 }
 
+std::string config_fixed_part(const std::string& config) {
+  std::istringstream in(config);
+  std::string out, line;
+  while (std::getline(in, line))
+    if (line.rfind("max_time = ", 0) != 0) out += line + '\n';
+  return out;
+}
+
 namespace {
 void need(bool ok, const std::string& file, const std::string& key, const std::string& what);
 
@@ -52,6 +61,28 @@ void write_bodies(const World& w, hid_t file) {
   h5::put(g, "inertia", b.inertia);
 }
 
+// The stress control of every wall (core/servo.hpp): settings and the
+// integral state, one row per wall; a protocol may switch a servo on and off.
+void write_servos(const World& w, hid_t walls) {
+  Id g(h5::create_group(walls, "servo"), H5Gclose);
+  std::vector<std::uint8_t> active, capped;
+  std::vector<double> stress, length, relaxation, max_speed, ratio, v_integral;
+  for (const Wall& wl : w.walls()) {
+    const WallServo& s = wl.servo;
+    active.push_back(s.active), capped.push_back(s.capped), stress.push_back(s.stress), length.push_back(s.length);
+    relaxation.push_back(s.relaxation), max_speed.push_back(s.max_speed), ratio.push_back(s.integral_ratio);
+    v_integral.push_back(s.v_integral);
+  }
+  h5::put(g, "active", active);
+  h5::put(g, "capped", capped);
+  h5::put(g, "stress", stress);
+  h5::put(g, "length", length);
+  h5::put(g, "relaxation", relaxation);
+  h5::put(g, "max_speed", max_speed);
+  h5::put(g, "integral_ratio", ratio);
+  h5::put(g, "v_integral", v_integral);
+}
+
 void write_soft_walls(const World& w, hid_t file) {
   {
     Id g(h5::create_group(file, "soft"), H5Gclose);
@@ -68,6 +99,7 @@ void write_soft_walls(const World& w, hid_t file) {
   h5::put_xy(g, "b", b);
   h5::put_xy(g, "velocity", v);
   h5::put_xy(g, "force", f);
+  write_servos(w, g);
 }
 
 void write_energy(const EnergyBalance& e, hid_t file) {
@@ -121,6 +153,9 @@ void write_protocol(const ProtocolState& p, hid_t file) {
   h5::put(g, "values", values);
   h5::put_text(g, "config", p.config);
   h5::put_text(g, "timeseries", p.timeseries);
+  if (p.table.empty()) return;
+  h5::put(g, "table", p.table);
+  h5::put(g, "table_width", std::vector<std::int32_t>{p.table_width});
 }
 
 // The first 512 bytes of a checkpoint are an HDF5 user block (HDF5 and
@@ -225,6 +260,27 @@ void read_bodies(hid_t file, const std::string& f, World& w) {
   need_finite(b.inertia, f, "bodies/inertia");
 }
 
+// Checkpoints written before servos existed have none: the walls keep the
+// servo settings their configuration gave them.
+void read_servos(hid_t file, const std::string& f, World& w) {
+  if (H5Lexists(file, "walls/servo", H5P_DEFAULT) <= 0) return;
+  const long nw = static_cast<long>(w.walls().size());
+  const auto flag = [&](const char* k) { return h5::get<std::uint8_t>(file, std::string("walls/servo/") + k, f, nw); };
+  const auto num = [&](const char* k) {
+    std::vector<double> v = h5::get<double>(file, std::string("walls/servo/") + k, f, nw);
+    need_finite(v, f, std::string("walls/servo/") + k);
+    return v;
+  };
+  const std::vector<std::uint8_t> active = flag("active"), capped = flag("capped");
+  const std::vector<double> stress = num("stress"), length = num("length"), relaxation = num("relaxation"),
+                            max_speed = num("max_speed"), ratio = num("integral_ratio"), vi = num("v_integral");
+  for (long k = 0; k < nw; ++k) {
+    need(active[k] <= 1 && capped[k] <= 1 && length[k] > 0 && max_speed[k] >= 0 && ratio[k] >= 0, f, "walls/servo",
+         "wall " + std::to_string(k) + ": servo settings out of range");
+    w.walls()[k].servo = {active[k] == 1, stress[k], length[k], relaxation[k], max_speed[k], ratio[k], vi[k], capped[k] == 1};
+  }
+}
+
 void read_soft_walls(hid_t file, const std::string& f, World& w) {
   const long m = static_cast<long>(w.soft().p.size());
   w.soft().p = h5::get_xy(file, "soft/p", f, m);
@@ -243,6 +299,7 @@ void read_soft_walls(hid_t file, const std::string& f, World& w) {
     Wall& wl = w.walls()[k];
     wl.a = a[k], wl.b = b[k], wl.velocity = v[k], wl.force = fo[k];
   }
+  read_servos(file, f, w);
 }
 
 EnergyBalance read_energy(hid_t file, const std::string& f) {
@@ -339,6 +396,11 @@ ProtocolState read_protocol(hid_t file, const std::string& f) {
   for (std::size_t k = 0; k < keys.size(); ++k) p.values.emplace_back(keys[k], values[k]);
   p.config = h5::get_text(file, "protocol/config", f);
   p.timeseries = h5::get_text(file, "protocol/timeseries", f);
+  if (H5Lexists(file, "protocol/table", H5P_DEFAULT) <= 0) return p;
+  p.table = h5::get<double>(file, "protocol/table", f, -1);
+  p.table_width = h5::get<std::int32_t>(file, "protocol/table_width", f, 1).front();
+  need(p.table_width > 0 && p.table.size() % static_cast<std::size_t>(p.table_width) == 0, f, "protocol/table",
+       "not a whole number of rows of table_width");
   return p;
 }
 

@@ -32,9 +32,18 @@ struct ProtocolState {
   std::string config;      // effective configuration the run started from (config.toml)
   std::vector<std::pair<std::string, double>> values;  // loop state by name (counters exact as doubles)
   std::string timeseries;  // timeseries.csv up to this step
+  // The protocol's records at full precision (the oedometer's rows, which its
+  // summary fits), row-major with `table_width` columns; empty: none.
+  std::vector<double> table;
+  int table_width = 0;
   double value(const std::string& name) const;          // std::out_of_range if missing
   void set(const std::string& name, double v);
 };
+
+// A configuration's text without the one line a resume may change, the
+// simulated-time limit (run.max_time, stop.max_time): what must match
+// between a checkpoint and the run directory's config.toml.
+std::string config_fixed_part(const std::string& config);
 
 void write_checkpoint(const World& w, const ProtocolState& p, const std::string& path);
 

@@ -89,6 +89,7 @@ const std::map<std::string, KeyDoc>& docs() {
       {"oedometer:stop.max_strain", {"-", "stop when piston travel / initial height >= this, in (0, 0.9)"}},
       {"oedometer:stop.max_time", {"s", "simulated-time limit"}},
       {"oedometer:record.output_interval", {"s", "between rows of timeseries.csv"}},
+      {"oedometer:record.checkpoint_interval", {"s", "simulated time between checkpoints (RUN_DIR/checkpoints, `softgrain oedometer --resume RUN_DIR`); 0: at the end and on a stop only"}},
       {"oedometer:record.permeability_grain_scale", {"-", "grains shrunk about their centroid by this factor for the permeability (a 2D section closes at contacts; 0.8: 2D DEM-fluid convention), in (0, 1]"}},
       {"oedometer:record.permeability_px_per_d50", {"px per d50", "resolution of the pore-network permeability on the first and last rows (docs/permeability.md); 0: off, else 8 to 2000"}},
       {"oedometer:index.stress_min", {"Pa", "compaction-index fit range, lower end; 0 and 0: [final/100, final]"}},

@@ -478,15 +478,6 @@ Progress from_state(const ProtocolState& s, const std::string& file) {
   return p;
 }
 
-// The configuration without the one line a resume may change (run.max_time).
-std::string fixed_part(const std::string& config) {
-  std::istringstream in(config);
-  std::string out, line;
-  while (std::getline(in, line))
-    if (line.rfind("max_time = ", 0) != 0) out += line + '\n';
-  return out;
-}
-
 // One session of a run: a fresh start or a resumed one.
 struct Session {
   World& w;
@@ -703,7 +694,7 @@ DepositionResult resume_deposition(const RunOptions& o) {
   std::ifstream in(cfg, std::ios::binary);
   const std::string config((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (state.protocol != "deposit") input_error(path, "protocol", "a " + state.protocol + " checkpoint, not a deposit one");
-  if (fixed_part(state.config) != fixed_part(config))
+  if (config_fixed_part(state.config) != config_fixed_part(config))
     input_error(cfg, "", "differs from the configuration of checkpoint " + path +
                                      " (only run.max_time may change for an exact continuation)");
   const Progress pr = from_state(state, path);

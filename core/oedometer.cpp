@@ -1,6 +1,7 @@
 #include "core/oedometer.hpp"
 
 #include "core/blowup.hpp"
+#include "core/checkpoint.hpp"
 #include "core/signals.hpp"
 
 #include "core/config.hpp"
@@ -14,99 +15,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <filesystem>
 #include <limits>
 #include <sstream>
 
 namespace sg {
 namespace fs = std::filesystem;
-
-OedometerConfig read_oedometer_config(const std::string& path) {
-  ConfigFile file(path);
-  return read_oedometer_config(file);
-}
-
-OedometerConfig read_oedometer_config(ConfigFile& file) {
-  const std::string& path = file.path();
-  ConfigTable root = file.root();
-  OedometerConfig c;
-  c.source = path;
-  {
-    ConfigTable t = root.table("piston");
-    c.velocity = t.number("velocity", c.velocity, Range::positive);
-    c.gap = t.number("gap", c.gap, Range::non_negative);
-    t.finish();
-  }
-  {
-    ConfigTable t = root.table("stop");
-    c.e_min = t.number("e_min", c.e_min, Range::non_negative);
-    c.e_max = t.number("e_max", c.e_max, Range::non_negative);
-    if ((c.e_min > 0 || c.e_max > 0) && !(c.e_max > c.e_min))
-      t.fail("e_max", "must be > e_min (both from a sweep), or leave both out");
-    c.relative_density = t.number("relative_density", c.relative_density, Range::fraction);
-    c.measure = t.string("measure", c.measure);
-    if (c.measure != "hull" && c.measure != "window") t.fail("measure", "must be \"hull\" or \"window\"");
-    c.max_stress = t.number("max_stress", c.max_stress, Range::non_negative);
-    c.max_strain = t.number("max_strain", c.max_strain, Range::fraction);
-    if (c.max_strain <= 0 || c.max_strain >= 0.9) t.fail("max_strain", "must be in (0, 0.9)");
-    c.max_time = t.number("max_time", c.max_time, Range::positive);
-    t.finish();
-  }
-  {
-    ConfigTable t = root.table("record");
-    c.output_interval = t.number("output_interval", c.output_interval, Range::positive);
-    c.permeability_px_per_d50 = t.number("permeability_px_per_d50", c.permeability_px_per_d50, Range::non_negative);
-    if (c.permeability_px_per_d50 > 0 && (c.permeability_px_per_d50 < 8 || c.permeability_px_per_d50 > 2000))
-      t.fail("permeability_px_per_d50", "must be 0 (off) or between 8 and 2000 px per d50");
-    c.permeability_grain_scale = t.number("permeability_grain_scale", c.permeability_grain_scale, Range::positive);
-    if (c.permeability_grain_scale > 1) t.fail("permeability_grain_scale", "must be in (0, 1]");
-    t.finish();
-  }
-  {
-    ConfigTable t = root.table("index");
-    c.index_stress_min = t.number("stress_min", c.index_stress_min, Range::non_negative);
-    c.index_stress_max = t.number("stress_max", c.index_stress_max, Range::non_negative);
-    if (c.index_stress_max > 0 && !(c.index_stress_max > c.index_stress_min))
-      t.fail("stress_max", "must be > stress_min");
-    t.finish();
-  }
-  {
-    ConfigTable t = root.table("safety");
-    c.max_depth_fraction = t.number("max_depth_fraction", c.max_depth_fraction, Range::positive);
-    t.finish();
-  }
-  {
-    ConfigTable t = root.table("hold");
-    c.hold_stress = t.number("stress", c.hold_stress, Range::non_negative);
-    c.hold_duration = t.number("duration", c.hold_duration, Range::positive);
-    c.hold_relaxation = t.number("relaxation", c.hold_relaxation, Range::positive);
-    if (c.hold_relaxation >= 2) t.fail("relaxation", "must be in (0, 2): the gain law is unstable beyond (servo.hpp)");
-    c.hold_integral_ratio = t.number("integral_ratio", c.hold_integral_ratio, Range::non_negative);
-    if (c.max_stress > 0 && c.hold_stress > c.max_stress) t.fail("stress", "must be <= stop.max_stress");
-    t.finish();
-  }
-  {
-    ConfigTable t = root.table("cycle");
-    c.unload_at = t.number("unload_at", c.unload_at, Range::non_negative);
-    c.unload_to = t.number("unload_to", c.unload_to, Range::non_negative);
-    if (c.unload_at > 0 && !(c.unload_to < c.unload_at)) t.fail("unload_to", "must be < cycle.unload_at");
-    if (c.unload_at > 0 && c.max_stress > 0 && c.unload_at >= c.max_stress)
-      t.fail("unload_at", "must be < stop.max_stress (the run would stop before the cycle)");
-    t.finish();
-  }
-  root.finish();
-  return c;
-}
-
-const char* branch_name(OedometerBranch b) {
-  switch (b) {
-    case OedometerBranch::load: return "load";
-    case OedometerBranch::hold: return "hold";
-    case OedometerBranch::unload: return "unload";
-    case OedometerBranch::reload: return "reload";
-  }
-  return "?";
-}
 
 BranchModulus branch_modulus(const std::vector<OedometerRecord>& r, OedometerBranch b, double lo, double hi) {
   double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -119,22 +36,6 @@ BranchModulus branch_modulus(const std::vector<OedometerRecord>& r, OedometerBra
   const double den = n * sxx - sx * sx;
   if (n >= 3 && den > 0) m.modulus = (n * sxy - sx * sy) / den;
   return m;
-}
-
-std::string to_toml(const OedometerConfig& c) {
-  std::ostringstream o;
-  o.precision(17);
-  o << "# softgrain oedometer: effective configuration\n# source: " << c.source << "\n\n"
-    << "[piston]\nvelocity = " << c.velocity << "  # m/s\ngap = " << c.gap << "  # m\n\n"
-    << "[stop]\ne_min = " << c.e_min << "\ne_max = " << c.e_max << "\nrelative_density = " << c.relative_density << "\nmeasure = \"" << c.measure << '"'
-    << "\nmax_stress = " << c.max_stress << "  # Pa\nmax_strain = " << c.max_strain << "\nmax_time = " << c.max_time
-    << "  # s\n\n[record]\noutput_interval = " << c.output_interval << "  # s\npermeability_px_per_d50 = "
-    << c.permeability_px_per_d50 << "\npermeability_grain_scale = " << c.permeability_grain_scale << "\n\n"
-    << "[index]\nstress_min = " << c.index_stress_min << "  # Pa\nstress_max = " << c.index_stress_max
-    << "  # Pa\n\n[safety]\nmax_depth_fraction = " << c.max_depth_fraction << "\n\n[hold]\nstress = " << c.hold_stress
-    << "  # Pa, 0: off\nduration = " << c.hold_duration << "  # s\nrelaxation = " << c.hold_relaxation << "\nintegral_ratio = " << c.hold_integral_ratio
-    << "\n\n[cycle]\nunload_at = " << c.unload_at << "  # Pa, 0: off\nunload_to = " << c.unload_to << "  # Pa\n";
-  return o.str();
 }
 
 CompactionIndex compaction_index(const std::vector<OedometerRecord>& r, double lo, double hi) {
@@ -364,12 +265,6 @@ BlowUpLimits blow_up_limits(const World& w, const Box& box, const OedometerConfi
   return l;
 }
 
-void stop_if_blown_up(const Diagnosis& dg, const RunDirectory& dir, const std::string& series) {
-  if (!dg) return;
-  dir.write("timeseries.csv", series);  // what led up to it
-  throw SimulationError(dg.message + "; timeseries.csv written (the oedometer keeps no checkpoint: rerun it)");
-}
-
 Json hold_json(const OedometerConfig& c, const HoldResult& h) {
   Json j;
   j.num("stress_Pa", c.hold_stress).num("duration_s", c.hold_duration).boolean("done", h.done);
@@ -428,73 +323,162 @@ Json summary_json(const OedometerConfig& c, const std::string& packing, const Oe
   return s;
 }
 
-}  // namespace
+// --- the run: one session of it, fresh or resumed ------------------------------
 
-OedometerResult run_oedometer(const OedometerConfig& c, const std::string& packing_dir, const RunOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  DepositionConfig pk;
-  World w = load_packing(packing_dir, pk);
-  Box box = find_box(w);
-  const double d = pk.diameter;
-  const double y_lid = top_of_grains(w) + c.gap;
-  box.lid = w.add_wall({"piston", {0, y_lid}, {box.width, y_lid}, {0, -1}, {0, -c.velocity}, 1, {0, 0}});
-  w.initialise();  // a fresh start from the packing: no spring history (not in final.h5)
-  RunDirectory dir(o.out_dir, o.force);
-  dir.write("config.toml", to_toml(c));
-  write_snapshot(w, dir.file("snapshots/t1.h5"));
-  const double h0 = y_lid - box.base;
-  OedometerResult r;
-  std::string series = csv_header();
-  double next_out = 0, e_start = 0;
-  const bool tty = o.progress && isatty(fileno(stderr));
-  double last_progress = -1;
-  double pe_start = NAN, weight = 0;
-  for (std::size_t i = 0; i < w.bodies().size(); ++i) weight += w.bodies().mass[i] * 9.81;
+// The loop state: what a checkpoint carries besides the World.
+struct Progress {
+  double h0 = 0;                              // [m] sample height at the start
+  double next_out = 0, next_checkpoint = 0;   // [s] simulated
+  double e_start = 0, pe_start = NAN;         // [J/m] total and gravity energy after step 1
+  double wall_seconds = 0;                    // [s] wall clock of the earlier sessions
   Path path;
-  path.hold_pending = c.hold_stress > 0;
-  path.cycle_pending = c.unload_at > 0;
-  while (w.time() < c.max_time) {
-    try {
-      w.step();
-    } catch (const std::domain_error& e) {  // an inverted soft grain
-      stop_if_blown_up(diagnose_inverted(w, e.what()), dir, series);
-    }
-    if (w.step_count() == 1) e_start = w.energy().total(), pe_start = w.energy().gravity;
-    stop_if_blown_up(diagnose(w, blow_up_limits(w, box, c, d, pe_start, weight)), dir, series);
-    if (stop_requested()) {  // SIGINT/SIGTERM: the record so far, then exit 5 (apps/main.cpp)
-      dir.write("timeseries.csv", series);
-      write_snapshot(w, dir.file("snapshots/t2.h5"));
-      throw RunInterrupted("interrupted at step " + std::to_string(w.step_count()) + " (t = " +
-                           std::to_string(w.time()) + " s); timeseries.csv and snapshots/t2.h5 hold the run so far "
-                           "(the oedometer keeps no checkpoint: rerun it to finish)");
-    }
-    r.max_depth_run = std::max(r.max_depth_run, w.stats().max_depth);
-    follow_path(path, w, box, c, r.hold, h0);
-    if (w.time() < next_out) continue;
-    next_out += c.output_interval;
-    StageTimer rec(w.profile(), Stage::record);
-    OedometerRecord q = measure(w, box, c, h0, d, pk.density);
-    q.branch = path.branch;
-    if (path.branch != OedometerBranch::hold) r.stop_reason = stop_reason(c, q);
-    // No row after this one: the next is due at or after max_time.
-    const bool last = !r.stop_reason.empty() || next_out >= c.max_time;
-    if (r.records.empty() || last) add_permeability(w, c, q);
-    r.records.push_back(q);
-    series += csv_row(q, w.energy(), micro_csv_row(micromechanics(contact_network(w))));
-    if (tty) {
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (el - last_progress > 0.5) {
-        last_progress = el;
-        std::fprintf(stderr, "\roedometer: t = %.3f s  strain %.4f  sigma_v %.3g Pa  e %.4f  ", q.time, q.strain,
-                     q.sigma_v, q.void_ratio);
-      }
-    }
-    if (!r.stop_reason.empty()) break;
+  OedometerResult r;                          // records, hold, max_depth_run, stop_reason
+  std::string series;                         // timeseries.csv so far
+};
+
+constexpr int record_width = 17;  // doubles per OedometerRecord in a checkpoint's table
+
+void put_record(const OedometerRecord& q, std::vector<double>& t) {
+  t.insert(t.end(), {q.time, q.piston_y, q.height, q.strain, q.sigma_v, q.sigma_h, q.k0, q.void_ratio,
+                     q.relative_density, q.void_ratio_hull, q.void_ratio_window, q.z, q.max_depth, q.inertial, q.k_x,
+                     q.k_y, static_cast<double>(q.branch)});
+}
+
+OedometerRecord get_record(const double* v) {
+  OedometerRecord q;
+  q.time = v[0], q.piston_y = v[1], q.height = v[2], q.strain = v[3], q.sigma_v = v[4], q.sigma_h = v[5];
+  q.k0 = v[6], q.void_ratio = v[7], q.relative_density = v[8], q.void_ratio_hull = v[9], q.void_ratio_window = v[10];
+  q.z = v[11], q.max_depth = v[12], q.inertial = v[13], q.k_x = v[14], q.k_y = v[15];
+  q.branch = static_cast<OedometerBranch>(static_cast<int>(v[16]));
+  return q;
+}
+
+ProtocolState to_state(const Progress& p, const std::string& config) {
+  const HoldResult& h = p.r.hold;
+  ProtocolState s;
+  s.protocol = "oedometer";
+  s.config = config;
+  s.timeseries = p.series;
+  s.values = {{"initial_height", p.h0}, {"next_output_time", p.next_out}, {"next_checkpoint_time", p.next_checkpoint},
+              {"energy_step1", p.e_start}, {"gravity_energy_step1", p.pe_start}, {"wall_seconds", p.wall_seconds},
+              {"max_depth_run", p.r.max_depth_run}, {"stopped", p.r.stop_reason.empty() ? 0.0 : 1.0},
+              {"branch", static_cast<double>(p.path.branch)}, {"hold_pending", p.path.hold_pending ? 1.0 : 0.0},
+              {"cycle_pending", p.path.cycle_pending ? 1.0 : 0.0}, {"hold_error_sum", p.path.sum},
+              {"hold_steps", static_cast<double>(p.path.n)}, {"hold_piston_start", p.path.y0},
+              {"hold_done", h.done ? 1.0 : 0.0}, {"hold_start", h.start}, {"hold_end", h.end},
+              {"hold_mean_error", h.mean_error}, {"hold_max_error", h.max_error},
+              {"hold_void_ratio_start", h.e_start}, {"hold_void_ratio_end", h.e_end},
+              {"hold_creep_strain", h.creep_strain}};
+  for (const OedometerRecord& q : p.r.records) put_record(q, s.table);
+  s.table_width = record_width;
+  return s;
+}
+
+Progress from_state(const ProtocolState& s, const std::string& file) {
+  Progress p;
+  try {
+    p.h0 = s.value("initial_height");
+    p.next_out = s.value("next_output_time");
+    p.next_checkpoint = s.value("next_checkpoint_time");
+    p.e_start = s.value("energy_step1");
+    p.pe_start = s.value("gravity_energy_step1");
+    p.wall_seconds = s.value("wall_seconds");
+    p.r.max_depth_run = s.value("max_depth_run");
+    if (s.value("stopped") != 0) p.r.stop_reason = "stopped";
+    const double b = s.value("branch");
+    if (!(b >= 0 && b <= 3)) throw std::out_of_range("protocol/branch out of range");
+    p.path.branch = static_cast<OedometerBranch>(static_cast<int>(b));
+    p.path.hold_pending = s.value("hold_pending") != 0;
+    p.path.cycle_pending = s.value("cycle_pending") != 0;
+    p.path.sum = s.value("hold_error_sum");
+    p.path.n = static_cast<std::int64_t>(s.value("hold_steps"));
+    p.path.y0 = s.value("hold_piston_start");
+    HoldResult& h = p.r.hold;
+    h.done = s.value("hold_done") != 0;
+    h.start = s.value("hold_start"), h.end = s.value("hold_end");
+    h.mean_error = s.value("hold_mean_error"), h.max_error = s.value("hold_max_error");
+    h.e_start = s.value("hold_void_ratio_start"), h.e_end = s.value("hold_void_ratio_end");
+    h.creep_strain = s.value("hold_creep_strain");
+  } catch (const std::out_of_range& e) {
+    throw InputError(file, 0, "protocol", e.what());
   }
-  if (tty) std::fprintf(stderr, "\n");
-  if (path.branch == OedometerBranch::hold) finish_hold(path, w, box, r.hold, h0);  // cut short by max_time
+  if (s.table_width != record_width) throw InputError(file, 0, "protocol/table", "not an oedometer record table");
+  for (std::size_t k = 0; k + record_width <= s.table.size(); k += record_width)
+    p.r.records.push_back(get_record(s.table.data() + k));
+  p.series = s.timeseries;
+  return p;
+}
+
+struct Session {
+  World& w;
+  const OedometerConfig& c;
+  const DepositionConfig& pk;
+  const Box& box;
+  const RunOptions& o;
+  const RunDirectory& dir;
+  CheckpointStore store;
+  std::string config;   // config.toml's text, stored in every checkpoint
+  std::string packing;  // the packing directory the run started from
+  double weight = 0;    // [N/m] sum of m g
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+};
+
+std::string save_checkpoint(const Session& s, Progress p) {
+  p.wall_seconds += s.wall();
+  return s.store.save(s.w, to_state(p, s.config));
+}
+
+[[noreturn]] void stop_blow_up(const Session& s, const Progress& p, const Diagnosis& dg) {
+  s.dir.write("timeseries.csv", p.series);  // what led up to it
+  const std::vector<std::string> kept = s.store.files();
+  throw SimulationError(dg.message + "; timeseries.csv written" +
+                        (kept.empty() ? std::string(", no checkpoint yet")
+                                      : "; the last good checkpoint " + kept.front() + " is kept"));
+}
+
+[[noreturn]] void stop_interrupted(const Session& s, const Progress& p) {
+  const std::string path = save_checkpoint(s, p);
+  s.dir.write("timeseries.csv", p.series);
+  write_snapshot(s.w, s.dir.file("snapshots/t2.h5"));  // the state so far
+  std::ostringstream o;
+  o.precision(6);
+  o << "interrupted" << (stop_signal() ? " by signal " + std::to_string(stop_signal()) : std::string())
+    << " at step " << s.w.step_count() << " (t = " << s.w.time() << " s); checkpoint " << path
+    << "; continue with: softgrain oedometer --resume " << s.dir.path();
+  throw RunInterrupted(o.str());
+}
+
+// The row of this step; sets the stop reason when a criterion holds.
+void record(const Session& s, Progress& pr) {
+  StageTimer rec(s.w.profile(), Stage::record);
+  OedometerResult& r = pr.r;
+  OedometerRecord q = measure(s.w, s.box, s.c, pr.h0, s.pk.diameter, s.pk.density);
+  q.branch = pr.path.branch;
+  if (pr.path.branch != OedometerBranch::hold) r.stop_reason = stop_reason(s.c, q);
+  // No row after this one: the next is due at or after max_time.
+  const bool last = !r.stop_reason.empty() || pr.next_out >= s.c.max_time;
+  if (r.records.empty() || last) add_permeability(s.w, s.c, q);
+  r.records.push_back(q);
+  pr.series += csv_row(q, s.w.energy(), micro_csv_row(micromechanics(contact_network(s.w))));
+}
+
+void print_progress(const Session& s, const OedometerRecord& q, double& last) {
+  const double el = s.wall();
+  if (el - last <= 0.5) return;
+  last = el;
+  std::fprintf(stderr, "\roedometer: t = %.3f s  strain %.4f  sigma_v %.3g Pa  e %.4f  ", q.time, q.strain, q.sigma_v,
+               q.void_ratio);
+}
+
+// Fits, branch moduli, summary and the last snapshot, from the records.
+OedometerResult finish(const Session& s, Progress& pr) {
+  const World& w = s.w;
+  const OedometerConfig& c = s.c;
+  OedometerResult& r = pr.r;
+  if (pr.path.branch == OedometerBranch::hold) finish_hold(pr.path, w, s.box, r.hold, pr.h0);  // cut short by max_time
   if (r.stop_reason.empty()) r.stop_reason = "max_time";
-  if (r.records.empty()) r.records.push_back(measure(w, box, c, h0, d, pk.density));
+  if (r.records.empty()) r.records.push_back(measure(w, s.box, c, pr.h0, s.pk.diameter, s.pk.density));
   const double final_sigma = r.records.back().sigma_v;
   const double lo = c.index_stress_max > 0 ? c.index_stress_min : final_sigma / 100;
   const double hi = c.index_stress_max > 0 ? c.index_stress_max : final_sigma;
@@ -510,13 +494,139 @@ OedometerResult run_oedometer(const OedometerConfig& c, const std::string& packi
   for (const OedometerRecord& q : r.records)
     if (q.sigma_v >= 0.01 * final_sigma) r.max_inertial = std::max(r.max_inertial, q.inertial);
   const double work = w.energy().wall_work;
-  r.energy_residual = std::abs(work) > 0 ? std::abs(w.energy().total() - e_start) / std::abs(work) : 0;
+  r.energy_residual = std::abs(work) > 0 ? std::abs(w.energy().total() - pr.e_start) / std::abs(work) : 0;
   r.steps = w.step_count();
-  write_snapshot(w, dir.file("snapshots/t2.h5"));
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  dir.write("timeseries.csv", series);
-  dir.write("summary.json", summary_json(c, packing_dir, r, w).dump() + "\n");
+  write_snapshot(w, s.dir.file("snapshots/t2.h5"));
+  r.wall_seconds = pr.wall_seconds + s.wall();
+  s.dir.write("timeseries.csv", pr.series);
+  s.dir.write("summary.json", summary_json(c, s.packing, r, w).dump() + "\n");
   return r;
+}
+
+// The step loop from wherever the World stands to a stop criterion or max_time.
+OedometerResult run_loop(Session& s, Progress pr) {
+  World& w = s.w;
+  const OedometerConfig& c = s.c;
+  const bool tty = s.o.progress && isatty(fileno(stderr));
+  double last_progress = -1;
+  while (w.time() < c.max_time && pr.r.stop_reason.empty()) {
+    try {
+      w.step();
+    } catch (const std::domain_error& e) {  // an inverted soft grain
+      stop_blow_up(s, pr, diagnose_inverted(w, e.what()));
+    }
+    if (w.step_count() == 1) pr.e_start = w.energy().total(), pr.pe_start = w.energy().gravity;
+    if (const Diagnosis dg = diagnose(w, blow_up_limits(w, s.box, c, s.pk.diameter, pr.pe_start, s.weight)))
+      stop_blow_up(s, pr, dg);
+    pr.r.max_depth_run = std::max(pr.r.max_depth_run, w.stats().max_depth);
+    follow_path(pr.path, w, s.box, c, pr.r.hold, pr.h0);
+    if (w.time() >= pr.next_out) {
+      pr.next_out += c.output_interval;
+      record(s, pr);
+      if (tty) print_progress(s, pr.r.records.back(), last_progress);
+      if (!pr.r.stop_reason.empty()) break;
+    }
+    if (c.checkpoint_interval > 0 && w.time() >= pr.next_checkpoint) {
+      save_checkpoint(s, pr);
+      pr.next_checkpoint += c.checkpoint_interval;
+    }
+    // A stop request ends the run here unless it is about to end anyway.
+    const bool hook = s.o.stop_after_steps > 0 && w.step_count() >= s.o.stop_after_steps;
+    if ((stop_requested() || hook) && w.time() < c.max_time) stop_interrupted(s, pr);
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  save_checkpoint(s, pr);  // a longer stop.max_time can continue from here
+  return finish(s, pr);
+}
+
+double weight_of(const World& w) {
+  double g = 0;
+  for (std::size_t i = 0; i < w.bodies().size(); ++i) g += w.bodies().mass[i] * 9.81;
+  return g;
+}
+
+// The packing with the piston just above it: every session builds this.
+World packed_with_piston(const std::string& packing_dir, const OedometerConfig& c, DepositionConfig& pk, Box& box) {
+  World w = load_packing(packing_dir, pk);
+  box = find_box(w);
+  const double y_lid = top_of_grains(w) + c.gap;
+  box.lid = w.add_wall({"piston", {0, y_lid}, {box.width, y_lid}, {0, -1}, {0, -c.velocity}, 1, {0, 0}});
+  w.initialise();  // a fresh start from the packing: no spring history (not in final.h5)
+  return w;
+}
+
+constexpr const char* packing_line = "# packing: ";
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The packing the run started from, as config.toml names it.
+std::string packing_of(const std::string& config, const std::string& file) {
+  const std::size_t k = config.find(std::string("\n") + packing_line);
+  if (k == std::string::npos) throw InputError(file, 0, "", "names no packing: not an oedometer run directory");
+  const std::size_t a = k + 1 + std::strlen(packing_line);
+  return config.substr(a, config.find('\n', a) - a);
+}
+
+}  // namespace
+
+OedometerResult run_oedometer(const OedometerConfig& c, const std::string& packing_dir, const RunOptions& o) {
+  if (o.resume) return resume_oedometer(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  DepositionConfig pk;
+  Box box;
+  World w = packed_with_piston(packing_dir, c, pk, box);
+  RunDirectory dir(o.out_dir, o.force);
+  // The packing travels with the run: --resume needs nothing outside RUN_DIR.
+  fs::create_directories(dir.file("packing"));
+  for (const char* f : {"config.toml", "final.h5"})
+    fs::copy_file(packing_dir + "/" + f, dir.file(std::string("packing/") + f), fs::copy_options::overwrite_existing);
+  const std::string config = to_toml(c) + "\n" + packing_line + fs::absolute(packing_dir).lexically_normal().string() + "\n";
+  dir.write("config.toml", config);
+  write_snapshot(w, dir.file("snapshots/t1.h5"));
+  Session s{w, c, pk, box, o, dir, CheckpointStore(dir.file("checkpoints")), config, packing_dir, weight_of(w), t0};
+  Progress pr;
+  pr.h0 = w.walls()[box.lid].a.y() - box.base;
+  pr.series = csv_header();
+  pr.next_checkpoint = c.checkpoint_interval;
+  pr.path.hold_pending = c.hold_stress > 0;
+  pr.path.cycle_pending = c.unload_at > 0;
+  return run_loop(s, pr);
+}
+
+OedometerResult resume_oedometer(const RunOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::error_code ec;
+  if (!fs::is_directory(o.out_dir, ec)) throw InputError(o.out_dir, 0, "", "no such run directory to resume");
+  const std::string cfg = o.out_dir + "/config.toml";
+  if (!fs::is_regular_file(cfg, ec)) throw InputError(o.out_dir, 0, "", "no config.toml: not an oedometer run directory");
+  const OedometerConfig c = read_oedometer_config(cfg);
+  const std::string config = read_text(cfg);
+  const std::string packing = packing_of(config, cfg);
+  DepositionConfig pk;
+  Box box;
+  World w = packed_with_piston(o.out_dir + "/packing", c, pk, box);
+  RunDirectory dir(o.out_dir, true);
+  CheckpointStore store(dir.file("checkpoints"));
+  std::vector<std::string> rejected;
+  const auto [path, state] = store.restore_latest(w, rejected);
+  for (const std::string& why : rejected)
+    std::fprintf(stderr, "warning: checkpoint rejected: %s; using an older one\n", why.c_str());
+  if (state.protocol != "oedometer")
+    throw InputError(path, 0, "protocol", "a " + state.protocol + " checkpoint, not an oedometer one");
+  if (config_fixed_part(state.config) != config_fixed_part(config))
+    throw InputError(cfg, 0, "", "differs from the configuration of checkpoint " + path +
+                                     " (only stop.max_time may change for an exact continuation)");
+  const Progress pr = from_state(state, path);
+  if (!pr.r.stop_reason.empty())
+    throw InputError(o.out_dir, 0, "", "the run already met its stop criterion: nothing to resume");
+  if (w.time() >= c.max_time)
+    throw InputError(cfg, 0, "stop.max_time", "the run already reached t = " + std::to_string(w.time()) +
+                                                  " s; raise stop.max_time in config.toml to extend it");
+  Session s{w, c, pk, box, o, dir, std::move(store), config, packing, weight_of(w), t0};
+  return run_loop(s, pr);
 }
 
 }  // namespace sg

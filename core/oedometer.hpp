@@ -30,6 +30,8 @@ struct OedometerConfig {
   double max_time = 20;            // [s] simulated-time limit
   // [record]
   double output_interval = 0.002;  // [s] between timeseries rows
+  double checkpoint_interval = 0.25;  // [s] simulated, between checkpoints (RUN_DIR/checkpoints,
+                                      //     `--resume`); 0: at the end and on a stop only
   // Pore-network permeability (docs/permeability.md) of the first row's and
   // the last row's state, at this resolution [px per d50]; 0: off.
   double permeability_px_per_d50 = 50;
@@ -128,7 +130,13 @@ double top_of_grains(const World& w);
 double solid_area(const World& w);
 
 // Runs and writes OUT (config.toml, timeseries.csv, summary.json,
-// snapshots/t1.h5 and t2.h5). Throws InputError or SimulationError.
+// snapshots/t1.h5 and t2.h5, checkpoints/, and packing/: the packing's
+// config.toml and final.h5, so that the run directory alone can be resumed).
+// Throws InputError, SimulationError (blow-up) or RunInterrupted (a stop
+// signal or o.stop_after_steps: a checkpoint was written).
 OedometerResult run_oedometer(const OedometerConfig& c, const std::string& packing_dir, const RunOptions& o);
+// Continues o.out_dir exactly from its newest good checkpoint (its
+// config.toml; only stop.max_time may have been raised).
+OedometerResult resume_oedometer(const RunOptions& o);
 
 }  // namespace sg

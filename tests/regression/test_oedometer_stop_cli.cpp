@@ -1,6 +1,7 @@
 // Issue 9 for the oedometer: a blow-up stops it with a diagnosis (exit 3,
 // one line, the time series so far kept), and SIGTERM stops it after the
-// step with the record so far (exit 5; no checkpoint: the oedometer is rerun).
+// step with the record so far and a checkpoint (exit 5; `--resume`, tested
+// for exactness in test_oedometer_resume.cpp).
 #include "support/cli.hpp"
 
 #include <gtest/gtest.h>
@@ -31,28 +32,27 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-// 20 grains settled once for both tests.
-const std::string& packing() {
-  static const std::string dir = [] {
-    const std::string d = tmp("packing");
-    fs::remove_all(d);
-    const std::string cfg = sg::test::write_temp_file(
-        "softgrain_oedometer_stop", "pack.toml",
-        "[run]\nmax_time = 1.5\n[box]\nwidth = 0.3\nheight = 0.4\n[grains]\ncount = 20\n"
-        "[equilibrium]\nkinetic_ratio = 1e-4\nunbalanced_ratio = 0.05\n");
-    sg::test::run_cli("deposit " + cfg + " -o " + d + " -q");
-    return d;
-  }();
-  return dir;
+// 20 grains settled, in a directory of the test's own (ctest runs the two
+// tests of this file side by side: a shared packing directory would race).
+std::string packing(const std::string& test) {
+  const std::string d = tmp(test + "_packing");
+  fs::remove_all(d);
+  const std::string cfg = sg::test::write_temp_file(
+      "softgrain_oedometer_stop", test + "_pack.toml",
+      "[run]\nmax_time = 1.5\n[box]\nwidth = 0.3\nheight = 0.4\n[grains]\ncount = 20\n"
+      "[equilibrium]\nkinetic_ratio = 1e-4\nunbalanced_ratio = 0.05\n");
+  sg::test::run_cli("deposit " + cfg + " -o " + d + " -q");
+  return d;
 }
 
 TEST(OedometerStop, BlowUpIsDiagnosedAndTheSeriesKept) {
-  ASSERT_TRUE(fs::exists(packing() + "/final.h5"));
+  const std::string pk = packing("blowup");
+  ASSERT_TRUE(fs::exists(pk + "/final.h5"));
   const std::string cfg = sg::test::write_temp_file("softgrain_oedometer_stop", "tight.toml",
                                                     "[safety]\nmax_depth_fraction = 1e-7\n");
   const std::string out = tmp("tight");
   fs::remove_all(out);
-  const sg::test::CliResult r = sg::test::run_cli("oedometer " + cfg + " --packing " + packing() + " -o " + out + " -q");
+  const sg::test::CliResult r = sg::test::run_cli("oedometer " + cfg + " --packing " + pk + " -o " + out + " -q");
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_EQ(r.out.rfind("error: simulation stopped: ", 0), 0u) << r.out;
   EXPECT_NE(r.out.find("penetration"), std::string::npos) << r.out;
@@ -62,13 +62,14 @@ TEST(OedometerStop, BlowUpIsDiagnosedAndTheSeriesKept) {
 }
 
 TEST(OedometerStop, SigtermKeepsTheRecordSoFar) {
-  ASSERT_TRUE(fs::exists(packing() + "/final.h5"));
+  const std::string pk = packing("term");
+  ASSERT_TRUE(fs::exists(pk + "/final.h5"));
   // A slow piston: the run lasts far longer than the test waits.
   const std::string cfg = sg::test::write_temp_file("softgrain_oedometer_stop", "slow.toml",
                                                     "[piston]\nvelocity = 0.001\n[stop]\nmax_time = 100\n");
   const std::string out = tmp("term"), log = tmp("term.log");
   fs::remove_all(out);
-  std::vector<std::string> args = {SOFTGRAIN_BINARY, "oedometer", cfg, "--packing", packing(), "-o", out, "-q"};
+  std::vector<std::string> args = {SOFTGRAIN_BINARY, "oedometer", cfg, "--packing", pk, "-o", out, "-q"};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -86,10 +87,15 @@ TEST(OedometerStop, SigtermKeepsTheRecordSoFar) {
   waitpid(pid, &status, 0);
   EXPECT_TRUE(WIFEXITED(status)) << slurp(log);
   EXPECT_EQ(WEXITSTATUS(status), 5) << slurp(log);
-  EXPECT_EQ(slurp(log).rfind("stopped: interrupted at step ", 0), 0u) << slurp(log);
+  EXPECT_EQ(slurp(log).rfind("stopped: interrupted by signal 15 at step ", 0), 0u) << slurp(log);
   EXPECT_TRUE(fs::exists(out + "/timeseries.csv"));
   EXPECT_TRUE(fs::exists(out + "/snapshots/t2.h5"));
   EXPECT_FALSE(fs::exists(out + "/summary.json"));
+  EXPECT_NE(slurp(log).find("continue with: softgrain oedometer --resume " + out), std::string::npos) << slurp(log);
+  EXPECT_TRUE(fs::exists(out + "/packing/final.h5")) << "the run directory carries its packing";
+  bool checkpoint = false;
+  for (const auto& e : fs::directory_iterator(out + "/checkpoints")) checkpoint = checkpoint || e.path().extension() == ".h5";
+  EXPECT_TRUE(checkpoint);
 }
 
 }  // namespace

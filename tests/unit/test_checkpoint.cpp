@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -128,6 +129,40 @@ TEST(Checkpoint, MixedSoftRigidRunResumedEqualsStraightRun) {
 }
 
 // The newest checkpoint cut in half (a kill while the disk filled): it is
+
+// A servo wall's settings and integral state, and a protocol's record table,
+// come back as written (the oedometer's hold and biaxial walls need them).
+TEST(Checkpoint, ServoStateAndRecordTableComeBackExactly) {
+  World w = build_deposition(rigid_config());
+  for (int k = 0; k < 20; ++k) w.step();
+  w.walls()[1].servo = {true, 1234.5, 0.37, 0.6, 0.02, 8, -3.25e-4, true};
+  ProtocolState p;
+  p.protocol = "test";
+  p.table = {1, 2.5, NAN, 4, -5, 6};
+  p.table_width = 3;
+  const std::string path = scratch("servo") + ".h5";
+  write_checkpoint(w, p, path);
+  World back = build_deposition(rigid_config());
+  const ProtocolState q = read_checkpoint(path, back);
+  for (std::size_t k = 0; k < w.walls().size(); ++k) {
+    const WallServo &a = w.walls()[k].servo, &b = back.walls()[k].servo;
+    EXPECT_EQ(a.active, b.active) << k;
+    EXPECT_EQ(a.stress, b.stress) << k;
+    EXPECT_EQ(a.length, b.length) << k;
+    EXPECT_EQ(a.relaxation, b.relaxation) << k;
+    EXPECT_EQ(a.max_speed, b.max_speed) << k;
+    EXPECT_EQ(a.integral_ratio, b.integral_ratio) << k;
+    EXPECT_EQ(a.v_integral, b.v_integral) << k;
+    EXPECT_EQ(a.capped, b.capped) << k;
+  }
+  EXPECT_TRUE(back.walls()[1].servo.active);
+  ASSERT_EQ(q.table.size(), 6u);
+  EXPECT_EQ(q.table_width, 3);
+  EXPECT_EQ(q.table[1], 2.5);
+  EXPECT_TRUE(std::isnan(q.table[2]));
+  EXPECT_EQ(q.table[4], -5);
+}
+
 // rejected and the run continues, still exactly, from the one before.
 TEST(Checkpoint, TruncatedNewestIsRejectedAndTheOlderUsed) {
   const DepositionConfig c = rigid_config();
