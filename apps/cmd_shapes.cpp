@@ -43,11 +43,13 @@ void add_shapes(CLI::App& app) {
                   "(data/shapes used 0.01)")->capture_default_str();
   gen->add_option("-o,--output", args.out, "shape file to write (TOML)")->required();
   imp = s->add_subcommand("import", "Outline of one grain from a photograph or scan (threshold, contour, "
-                                    "simplification, CGAL validity check and repair) written as a shape file");
+                                    "sub-pixel edge at the 50% grey level, smoothing, simplification, CGAL "
+                                    "validity check and repair) written as a shape file (docs/shapes.md)");
   imp->add_option("photo", args.photo, "image of one grain (.png, .jpg, .tif, ...)")->required();
   imp->add_option("--px-per-mm", args.import.px_per_mm, "image resolution [px/mm]")->required();
   imp->add_option("--threshold", args.import.threshold, "grey level [0, 255]: grain where level < T; "
-                                                        "default: Otsu's level between the two modes");
+                                                        "default: Otsu's level between the two modes (the "
+                                                        "edge itself is placed at the 50% level)");
   imp->add_flag("--invert", args.import.invert, "grain bright on a dark background");
   imp->add_option("--smooth", args.import.smooth, "Gaussian sigma along the traced contour [px] (removes the pixel "
                                                   "staircase; 0: none)")->capture_default_str();

@@ -1,11 +1,12 @@
 #pragma once
 // A grain outline from a photograph or scan (one grain per image): threshold
 // (Otsu unless given), the outer contour of the largest grain component
-// (OpenCV), Gaussian smoothing along it, Douglas-Peucker simplification, and a CGAL validity check with
-// repair of self-intersections. Contours through boundary-pixel centres lie
-// half a pixel inside the grain; the outline is scaled about its centroid to
-// the area of the component's pixel count, which removes that bias without
-// touching the (scale-free) descriptors.
+// (OpenCV), each boundary-pixel centre moved along its normal onto the
+// sub-pixel edge (the 50% grey level between grain and local background of
+// the 1-px blurred image: exact for anti-aliased images, unbiased for binary
+// ones), Gaussian smoothing along it, Douglas-Peucker simplification, and a
+// CGAL validity check with repair of self-intersections. Accuracy and the
+// limits of the roundness descriptor: docs/shapes.md.
 #include "geometry/polygon.hpp"
 
 #include <opencv2/core.hpp>

@@ -1,5 +1,8 @@
 // shapes import: a known outline drawn into an image comes back within 1% in
-// area, sphericity and aspect ratio, 2% in roundness; bad images are input errors.
+// area, sphericity and aspect ratio and within a quarter pixel (rms) of the
+// drawn edge, anti-aliased or hard-edged; roundness within 2% for the
+// anti-aliased drawing (not 1%: see the round-trip test); bad images are
+// input errors.
 #include "geometry/shape_import.hpp"
 
 #include "geometry/descriptors.hpp"
@@ -11,59 +14,124 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <cstdio>
 
 namespace sg::geom {
 namespace {
 
-// The outline filled dark on a light background at px_per_mm, with a margin.
-cv::Mat1b photograph(const Contour& c, double px_per_mm, int margin = 40) {
+enum class Drawing {
+  kAntiAliased,  // grey level = area coverage of the pixel (8 x 8 supersampled), as a camera sees it
+  kBinary,       // hard-edged from the coverage: dark when at least half the pixel is grain
+};
+
+// The outline filled dark (40) on a light background (230) at px_per_mm, with a margin.
+cv::Mat1b photograph(const Contour& c, double px_per_mm, Drawing d, int margin = 40) {
   double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
   for (const Vec2& v : c) {
     x0 = std::min(x0, v.x()), x1 = std::max(x1, v.x());
     y0 = std::min(y0, v.y()), y1 = std::max(y1, v.y());
   }
-  const double s = px_per_mm * 1e3;  // px per m
-  cv::Mat1b img(static_cast<int>((y1 - y0) * s) + 2 * margin, static_cast<int>((x1 - x0) * s) + 2 * margin,
-                uchar(230));
+  const int ss = 8;                        // supersampling
+  const double s = px_per_mm * 1e3 * ss;   // supersampled px per m
+  const int rows = static_cast<int>((y1 - y0) * px_per_mm * 1e3) + 2 * margin;
+  const int cols = static_cast<int>((x1 - x0) * px_per_mm * 1e3) + 2 * margin;
+  cv::Mat1b img(rows * ss, cols * ss, uchar(230));
   std::vector<cv::Point> p;
   const int sh = 8;  // sub-pixel vertices: the drawing is the polygon, not a rounded copy
   for (const Vec2& v : c)
-    p.emplace_back(cvRound(((v.x() - x0) * s + margin) * (1 << sh)), cvRound(((y1 - v.y()) * s + margin) * (1 << sh)));
+    p.emplace_back(cvRound(((v.x() - x0) * s + margin * ss) * (1 << sh)),
+                   cvRound(((y1 - v.y()) * s + margin * ss) * (1 << sh)));
   cv::fillPoly(img, std::vector<std::vector<cv::Point>>{p}, cv::Scalar(40), cv::LINE_8, sh);
-  return img;
+  cv::Mat1b grey;
+  cv::resize(img, grey, cv::Size(cols, rows), 0, 0, cv::INTER_AREA);
+  if (d == Drawing::kAntiAliased) return grey;
+  cv::Mat1b light;
+  cv::threshold(grey, light, 135, 1, cv::THRESH_BINARY);  // 135: half-way between 40 and 230
+  return light * 190 + 40;
 }
 
 void expect_within(double got, double want, double rel, const char* what) {
   EXPECT_NEAR(got, want, rel * std::abs(want)) << what;
 }
 
+// Distance of the imported vertices to the drawn outline [px].
+struct EdgeError {
+  double rms = 0, max = 0;
+};
+EdgeError edge_error(const Contour& got, const Contour& drawn, double px_per_mm) {
+  EdgeError e;
+  for (const Vec2& v : got) {
+    const double d = boundary_distance(drawn, v) * px_per_mm * 1e3;
+    e.rms += d * d, e.max = std::max(e.max, d);
+  }
+  e.rms = std::sqrt(e.rms / static_cast<double>(got.size()));
+  return e;
+}
+
+ShapeDescriptors round_trip(const Contour& drawn, double px_per_mm, Drawing d) {
+  const ImportResult r = import_outline(photograph(drawn, px_per_mm, d), {px_per_mm}, "drawn.png");
+  EXPECT_TRUE(is_simple(r.outline));
+  EXPECT_TRUE(is_counterclockwise(r.outline));
+  EXPECT_EQ(r.components, 1);
+  EXPECT_LT(polygon_props(r.outline).centroid.norm(), 1e-9);
+  // Both outlines are centred on their centroids: compared in place. The
+  // edge is found to ~0.1 px; Douglas-Peucker (0.25 px) adds the rest.
+  const EdgeError e = edge_error(r.outline, drawn, px_per_mm);
+  EXPECT_LT(e.rms, 0.25) << "rms distance to the drawn edge [px]";
+  EXPECT_LT(e.max, 1.0) << "largest distance to the drawn edge [px]";
+  const ShapeDescriptors want = describe(drawn), got = describe(r.outline);
+  std::printf("[import] %g px/mm, %s: edge rms %.3f px, max %.3f px; area %+.3f%%, sphericity %+.3f%%, "
+              "aspect ratio %+.3f%%, roundness %+.2f%%; %zu vertices\n",
+              px_per_mm, d == Drawing::kAntiAliased ? "anti-aliased" : "hard-edged", e.rms, e.max,
+              100 * (got.area / want.area - 1), 100 * (got.sphericity / want.sphericity - 1),
+              100 * (got.aspect_ratio / want.aspect_ratio - 1), 100 * (got.roundness / want.roundness - 1),
+              r.outline.size());
+  expect_within(got.area, want.area, 0.01, "area");
+  expect_within(got.sphericity, want.sphericity, 0.01, "sphericity");
+  expect_within(got.aspect_ratio, want.aspect_ratio, 0.01, "aspect ratio");
+  return got;
+}
+
+// 25 px/mm: d_eq 40 mm is 1000 px across. Roundness is asserted within 2%
+// for the anti-aliased drawing only, and not within 1%: describe()'s
+// corner-circle roundness is not a continuous function of the outline. Its
+// resampling starts at the vertex farthest from the centroid, which on a
+// rounded corner is ill-determined, and the roundness of the drawn polygon
+// itself moves by 0.9-5.9% with the sampling phase; normal noise of 0.003
+// px (0.12 um here) moves it by up to 1.1% (angular_1), 0.03 px by up to
+// 3.6% (angular_3). The import is within 0.1-0.25 px rms of the drawn edge,
+// so its roundness differs by such amounts: measured at 25 px/mm, 1.3%
+// worst anti-aliased, 4.3% worst hard-edged (docs/shapes.md).
 TEST(ShapeImport, DrawnOutlineRoundTripsInAreaAndDescriptors) {
   for (int k = 1; k <= 4; ++k) {
     SCOPED_TRACE("angular_" + std::to_string(k));
     const ShapeFile f = read_shape_file(SOFTGRAIN_SOURCE_DIR "/data/shapes/angular_" + std::to_string(k) + ".toml");
-    const ShapeDescriptors want = describe(f.outline);
-    const double px_per_mm = 25;  // d_eq 40 mm: 1000 px across
-    const ImportResult r = import_outline(photograph(f.outline, px_per_mm), {px_per_mm}, "drawn.png");
-    ASSERT_TRUE(is_simple(r.outline));
-    EXPECT_TRUE(is_counterclockwise(r.outline));
-    EXPECT_EQ(r.components, 1);
-    const ShapeDescriptors got = describe(r.outline);
-    expect_within(got.area, want.area, 0.01, "area");
-    // Roundness within 2%, not 1%: the corner-circle method classifies
-    // samples against 1.05 R_ins, and the smoothed pixel outline moves a few
-    // samples across that line (measured: 1.6% worst of the four at 25 px/mm,
-    // 0.7-17% at 10 px/mm without smoothing).
-    expect_within(got.roundness, want.roundness, 0.02, "roundness");
-    expect_within(got.sphericity, want.sphericity, 0.01, "sphericity");
-    expect_within(got.aspect_ratio, want.aspect_ratio, 0.01, "aspect ratio");
-    const PolygonProps p = polygon_props(r.outline);
-    EXPECT_LT(p.centroid.norm(), 1e-9);
+    const double want = describe(f.outline).roundness;
+    {
+      SCOPED_TRACE("anti-aliased");
+      expect_within(round_trip(f.outline, 25, Drawing::kAntiAliased).roundness, want, 0.02, "roundness");
+    }
+    {
+      SCOPED_TRACE("hard-edged");
+      round_trip(f.outline, 25, Drawing::kBinary);
+    }
+  }
+}
+
+// At 10 px/mm (400 px across) the outline is still within a quarter pixel
+// of the edge, and area, sphericity and aspect ratio within 1%.
+TEST(ShapeImport, DrawnOutlineAtTenPixelsPerMillimetre) {
+  for (int k = 1; k <= 4; ++k) {
+    SCOPED_TRACE("angular_" + std::to_string(k));
+    const ShapeFile f = read_shape_file(SOFTGRAIN_SOURCE_DIR "/data/shapes/angular_" + std::to_string(k) + ".toml");
+    round_trip(f.outline, 10, Drawing::kAntiAliased);
+    round_trip(f.outline, 10, Drawing::kBinary);
   }
 }
 
 TEST(ShapeImport, InvertedAndThresholdedImagesGiveTheSameGrain) {
   const ShapeFile f = read_shape_file(SOFTGRAIN_SOURCE_DIR "/data/shapes/angular_2.toml");
-  const cv::Mat1b img = photograph(f.outline, 8);
+  const cv::Mat1b img = photograph(f.outline, 8, Drawing::kBinary);
   const double a = describe(import_outline(img, {8}, "a").outline).area;
   ImportOptions o{8};
   o.threshold = 128;
