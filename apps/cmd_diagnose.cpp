@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 struct DiagnoseArgs {
   std::string dataset, model, out = "runs/diagnose";
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, check = false;
   int jobs = -1;
 } args;
 }  // namespace
@@ -32,12 +32,20 @@ void add_diagnose(CLI::App& app) {
   cmd->add_option("-j,--jobs", args.jobs, "simulations at once (default: diagnose.jobs of the model, 0 = one per core)");
   cmd->add_flag("--force", args.force, "overwrite a non-empty output directory");
   cmd->add_flag("-q,--quiet", args.quiet, "no line per evaluation on stderr");
+  cmd->add_flag("--check", args.check, "read and check the dataset and the model (every series' config built), "
+                                       "then stop: nothing runs, no output directory");
 }
 
 int run_diagnose() {
   const Dataset data = read_dataset(args.dataset);
   DiagnoseModel model = read_diagnose_model(args.model);
   if (args.jobs >= 0) model.jobs = args.jobs;
+  if (args.check) {
+    check_diagnosis_inputs(data, model);
+    std::printf("diagnose --check: %zu series, %zu for calibration; inputs are valid\n", data.series.size(),
+                model.calibration.size());
+    return 0;
+  }
   check_output_dir(args.out, args.force);
   std::error_code ec;
   check_diagnosis_inputs(data, model);  // before OUT exists

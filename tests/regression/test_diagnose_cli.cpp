@@ -35,8 +35,8 @@ struct Files {
   std::string manifest, model, out;
 };
 
-Files setup(const std::string& model_text, const std::string& csv = kCsv) {
-  const std::string d = "sg_diagnose_cli";
+// d: one directory per test (ctest runs the tests of this file side by side).
+Files setup(const std::string& model_text, const std::string& csv = kCsv, const std::string& d = "sg_diagnose_cli") {
   write_temp_file(d, "a.csv", csv);
   write_temp_file(d, "base.toml", "[grains]\nrigid_shape = \"disk\"\n");
   Files f{write_temp_file(d, "dataset.toml", kManifest), write_temp_file(d, "model.toml", model_text), temp_file(d, "out")};
@@ -66,6 +66,19 @@ TEST(DiagnoseCli, BadModelOrDataStopsBeforeAnythingRuns) {
                    "calibration.series: no series \"zz\"");
   expect_one_error(setup(kModel, "sigma_v,void_ratio\n1,0.3\n2,NaN\n4,0.27\n"), "a.csv:3: void_ratio: NaN");
   expect_one_error(setup("[model]\nconfig = \"nothere.toml\"\n"), "model.config: not found");
+}
+
+// The example of docs/user_guide.md section 7 reads and checks without error
+// (--check runs nothing and creates nothing); bad input still fails --check.
+TEST(DiagnoseCli, ExampleDatasetAndModelPassTheCheck) {
+  const std::string ex = SOFTGRAIN_SOURCE_DIR "/data/examples/diagnose/";
+  const CliResult r = run_cli("diagnose " + ex + "dataset.toml --model " + ex + "model.toml --check");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("3 series, 2 for calibration; inputs are valid"), std::string::npos) << r.out;
+  const Files f = setup(kModel, "sigma_v,void_ratio\n1,0.3\n2,NaN\n4,0.27\n", "sg_diagnose_cli_check");
+  const CliResult bad = run_cli("diagnose " + f.manifest + " --model " + f.model + " --check");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("a.csv:3: void_ratio: NaN"), std::string::npos) << bad.out;
 }
 
 }  // namespace
