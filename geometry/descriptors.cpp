@@ -29,6 +29,10 @@
 //  6. roundness = min(1, mean corner radius / R_ins). An outline with no
 //     corner at all gets 1: a smooth convex curve whose curvature radius is
 //     nowhere below R_ins is a circle (Blaschke's rolling theorem).
+//  7. Steps 2-6 are repeated for 16 sampling phases (the samples shifted
+//     along the outline by j/16 of their spacing) and the values averaged:
+//     one sampling's roundness moves with its phase by 1-6% on the measured
+//     grain outlines, which would make it a property of the sampling.
 //
 // Sphericity: the 2D "circle ratio" R_ins / R_cir (Santamarina & Cho 2004;
 // Zheng & Hryciw 2015), R_cir = radius of the minimum enclosing circle.
@@ -233,16 +237,19 @@ constexpr double kSamplesPerInscribedRadius = 25;
 constexpr std::size_t kMinSamples = 200, kMaxSamples = 20000;
 constexpr std::size_t kSpan = 2;             // s: local circle through i-s, i, i+s
 constexpr double kCornerThreshold = 1.05;    // x R_ins
+constexpr int kPhases = 16;                 // samplings averaged (step 7)
 
 // N points uniformly spaced by arc length along the closed outline.
-Contour resample(const Contour& c, std::size_t n) {
+// n samples equally spaced by arc length from c[0], shifted along the outline
+// by phase (in [0, 1)) of the spacing.
+Contour resample(const Contour& c, std::size_t n, double phase = 0) {
   const double step = perimeter(c) / static_cast<double>(n);
   Contour out;
   out.reserve(n);
   std::size_t edge = 0;
   double edge_start = 0;  // arc length at c[edge]
   for (std::size_t k = 0; k < n; ++k) {
-    const double s = step * static_cast<double>(k);
+    const double s = step * (static_cast<double>(k) + phase);
     double len = (c[(edge + 1) % c.size()] - c[edge]).norm();
     while (edge + 1 < c.size() && s > edge_start + len) {
       edge_start += len;
@@ -324,12 +331,9 @@ Contour canonical_start(Contour c) {
   return c;
 }
 
-Roundness corner_circle_roundness(const Contour& outline, double r_ins) {
-  const Contour ccw = canonical_start(outline);
-  const double per = perimeter(ccw);
-  const double wanted = std::ceil(per * kSamplesPerInscribedRadius / r_ins);
-  const auto n = std::clamp(static_cast<std::size_t>(std::min(wanted, 1e9)), kMinSamples, kMaxSamples);
-  const Contour s = resample(ccw, n);
+// The roundness of one sampling of the outline (steps 2-6 of the header).
+Roundness sampled_roundness(const Contour& ccw, double r_ins, std::size_t n, double phase) {
+  const Contour s = resample(ccw, n, phase);
   std::vector<bool> corner(n);
   for (std::size_t i = 0; i < n; ++i)
     corner[i] = convex_turn_radius(s[(i + n - kSpan) % n], s[i], s[(i + kSpan) % n]) < kCornerThreshold * r_ins;
@@ -344,6 +348,23 @@ Roundness corner_circle_roundness(const Contour& outline, double r_ins) {
   }
   if (count == 0) return {};
   return {std::min(1.0, sum / count / r_ins), count};
+}
+
+// Step 7: the mean over kPhases samplings shifted by 1/kPhases of the spacing.
+// One sampling's value moves with the phase by 1-6% on real grain outlines
+// (a rounded corner's three-point radii and its first and last corner sample
+// change with where the samples fall); the mean is a property of the outline.
+Roundness corner_circle_roundness(const Contour& outline, double r_ins) {
+  const Contour ccw = canonical_start(outline);
+  const double per = perimeter(ccw);
+  const double wanted = std::ceil(per * kSamplesPerInscribedRadius / r_ins);
+  const auto n = std::clamp(static_cast<std::size_t>(std::min(wanted, 1e9)), kMinSamples, kMaxSamples);
+  double value = 0, corners = 0;
+  for (int j = 0; j < kPhases; ++j) {
+    const Roundness r = sampled_roundness(ccw, r_ins, n, static_cast<double>(j) / kPhases);
+    value += r.value, corners += r.corners;
+  }
+  return {value / kPhases, static_cast<int>(std::lround(corners / kPhases))};
 }
 
 }  // namespace

@@ -110,22 +110,17 @@ TEST(ShapeGenerator, ShippedAngularShapesHaveTargetMorphology) {
     const std::string path = std::string(SOFTGRAIN_SOURCE_DIR) + "/data/shapes/angular_" + std::to_string(i) + ".toml";
     SCOPED_TRACE(path);
     const auto s = sg::geom::read_shape_file(path);  // recomputes the descriptors
-    EXPECT_NEAR(s.descriptors.roundness, 0.30, 0.03);
-    EXPECT_NEAR(s.descriptors.sphericity, 0.55, 0.03);
     EXPECT_NEAR(s.descriptors.equivalent_diameter, 0.04, 1e-9);  // [m]
     EXPECT_NE(s.seed, 0u);
     if (s.descriptors.convexity < 0.97) ++non_convex;
-    // The file is what the generator makes for its recorded seed (target
-    // 0.30/0.55, tolerance 0.01). The inscribed radius that sizes the
-    // fillets is iterative (~1e-9 relative), and libm may differ in the
-    // last ulp across platforms, hence 1e-9 m rather than bit equality; a
-    // different candidate would differ by millimetres.
-    ShapeTarget t = target(s.seed);
-    t.tolerance = 0.01;
-    const auto g = sg::geom::generate_shape(t);
-    ASSERT_EQ(g.outline.size(), s.outline.size());
-    for (std::size_t k = 0; k < s.outline.size(); ++k)
-      EXPECT_LT((g.outline[k] - s.outline[k]).norm(), 1e-9);  // [m]
+    // The files were made by generate_shape for their recorded seed (target
+    // 0.30/0.55, tolerance 0.01) when roundness was one sampling's value; it
+    // is now the mean over 16 sampling phases (descriptors.cpp, step 7), and
+    // the generator's feedback on the measured roundness takes another path
+    // for the same seed. The vertices are kept as data (every packing stands
+    // on them); they still meet the generator's tolerance of 0.01.
+    EXPECT_NEAR(s.descriptors.roundness, 0.30, 0.01);
+    EXPECT_NEAR(s.descriptors.sphericity, 0.55, 0.01);
   }
   EXPECT_GE(non_convex, 2);
 }

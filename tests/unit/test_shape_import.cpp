@@ -92,29 +92,35 @@ ShapeDescriptors round_trip(const Contour& drawn, double px_per_mm, Drawing d) {
   return got;
 }
 
-// 25 px/mm: d_eq 40 mm is 1000 px across. Roundness is asserted within 2%
-// for the anti-aliased drawing only, and not within 1%: describe()'s
-// corner-circle roundness is not a continuous function of the outline. Its
-// resampling starts at the vertex farthest from the centroid, which on a
-// rounded corner is ill-determined, and the roundness of the drawn polygon
-// itself moves by 0.9-5.9% with the sampling phase; normal noise of 0.003
-// px (0.12 um here) moves it by up to 1.1% (angular_1), 0.03 px by up to
-// 3.6% (angular_3). The import is within 0.1-0.25 px rms of the drawn edge,
-// so its roundness differs by such amounts: measured at 25 px/mm, 1.3%
-// worst anti-aliased, 4.3% worst hard-edged (docs/shapes.md).
+// 50 px/mm: d_eq 40 mm is 2000 px across. Every descriptor, roundness
+// included, within 1% for both drawings. Roundness is the one that needs
+// the resolution: the corner-circle radii follow the outline's curvature,
+// and the import is 0.1-0.25 px off the drawn edge. Measured with
+// describe()'s 16-phase roundness (anti-aliased / hard-edged, worst of the
+// four shapes): 15 px/mm 2.5% / 7.2%, 20 px/mm 2.2% / 1.5%, 25 px/mm 0.97%
+// / 0.16%, 30 px/mm 1.2% / 3.2%, 40 px/mm 0.68% / 1.1%, 50 px/mm 0.57% /
+// 0.36% (docs/shapes.md). angular_3 sets the worst case: one of its rounded
+// corners is barely a corner.
 TEST(ShapeImport, DrawnOutlineRoundTripsInAreaAndDescriptors) {
   for (int k = 1; k <= 4; ++k) {
     SCOPED_TRACE("angular_" + std::to_string(k));
     const ShapeFile f = read_shape_file(SOFTGRAIN_SOURCE_DIR "/data/shapes/angular_" + std::to_string(k) + ".toml");
     const double want = describe(f.outline).roundness;
-    {
-      SCOPED_TRACE("anti-aliased");
-      expect_within(round_trip(f.outline, 25, Drawing::kAntiAliased).roundness, want, 0.02, "roundness");
+    for (Drawing d : {Drawing::kAntiAliased, Drawing::kBinary}) {
+      SCOPED_TRACE(d == Drawing::kAntiAliased ? "anti-aliased" : "hard-edged");
+      expect_within(round_trip(f.outline, 50, d).roundness, want, 0.01, "roundness");
     }
-    {
-      SCOPED_TRACE("hard-edged");
-      round_trip(f.outline, 25, Drawing::kBinary);
-    }
+  }
+}
+
+// At 25 px/mm (1000 px across) area, sphericity and aspect ratio within 1%
+// (round_trip); roundness is not asserted here (see above).
+TEST(ShapeImport, DrawnOutlineAtTwentyFivePixelsPerMillimetre) {
+  for (int k = 1; k <= 4; ++k) {
+    SCOPED_TRACE("angular_" + std::to_string(k));
+    const ShapeFile f = read_shape_file(SOFTGRAIN_SOURCE_DIR "/data/shapes/angular_" + std::to_string(k) + ".toml");
+    round_trip(f.outline, 25, Drawing::kAntiAliased);
+    round_trip(f.outline, 25, Drawing::kBinary);
   }
 }
 
