@@ -54,6 +54,7 @@ BiaxialConfig read_biaxial_config(ConfigFile& file) {
     if (c.relaxation >= 2) t.fail("relaxation", "must be in (0, 2): the gain law is unstable beyond (servo.hpp)");
     c.max_speed = t.number("max_speed", c.max_speed, Range::positive);
     c.integral_ratio = t.number("integral_ratio", c.integral_ratio, Range::non_negative);
+    c.window = t.number("window", c.window, Range::non_negative);
     t.finish();
   }
   {
@@ -322,6 +323,8 @@ void shear(Run& run) {
   run.next_out = w.time();  // the first shear row at the start
   double sum = 0;
   std::int64_t steps = 0, capped = 0;
+  const double window = run.c.window > 0 ? run.c.window : inertial_time(run.d, run.rho, run.c.confining);
+  r.left_accuracy = r.right_accuracy = servo_accuracy(window, w.dt());
   while (1 - run.s.height(w) / r.h0 < run.c.max_strain) {
     advance(run, 1);
     const double H = run.s.height(w);
@@ -329,6 +332,8 @@ void shear(Run& run) {
     const double sr = stress_on(w, run.s.right, H) / run.c.confining - 1;
     sum += 0.5 * (sl + sr);
     r.lateral_max_error = std::max({r.lateral_max_error, std::abs(sl), std::abs(sr)});
+    add_step(r.left_accuracy, sl);
+    add_step(r.right_accuracy, sr);
     capped += w.walls()[run.s.left].servo.capped || w.walls()[run.s.right].servo.capped;
     ++steps;
   }
@@ -363,7 +368,9 @@ Json summary_json(const BiaxialConfig& c, const std::string& packing, const Depo
       .num("lateral_mean_error", r.lateral_mean_error).num("lateral_max_error", r.lateral_max_error)
       .num("capped_fraction", r.capped_fraction)
       .str("definition", "every shear step: mean of sigma_3 / confining - 1 (time average), largest "
-                         "|sigma_side / confining - 1| of either side wall, share of steps at the speed cap");
+                         "|sigma_side / confining - 1| of either side wall, share of steps at the speed cap")
+      .obj("left_accuracy", accuracy_json(r.left_accuracy, w.dt()))
+      .obj("right_accuracy", accuracy_json(r.right_accuracy, w.dt()));
   contacts.integer("contacts", t2.contacts).integer("rr", t2.nc_rr).integer("rs", t2.nc_rs).integer("ss", t2.nc_ss)
       .integer("single", t2.single).integer("multiple", t2.multiple).num("z", t2.z);
   start.num("height_m", r.h0).num("width_m", r.w0).num("void_ratio", r.e0).num("time_s", r.consolidation_end);

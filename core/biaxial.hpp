@@ -8,6 +8,7 @@
 // mobilised friction angle and the contact types; summary.json has the
 // steady-state and peak friction angles. docs/biaxial.md.
 #include "core/deposition.hpp"
+#include "core/servo_accuracy.hpp"
 
 #include <string>
 #include <vector>
@@ -31,6 +32,8 @@ struct BiaxialConfig {
   double relaxation = 0.5;         // [-] alpha of the gain law (servo.hpp), (0, 2)
   double max_speed = 0.01;         // [m/s] servo speed cap (consolidation and side walls in shear)
   double integral_ratio = 10;      // [-] N of the servo's integral part (servo.hpp); 0: proportional only
+  double window = 0;               // [s] window of the side walls' accuracy in the shear
+                                   //     (servo_accuracy.hpp); 0: the inertial time d sqrt(rho / confining)
   // [contact]: overrides of the packing's (negative: keep the packing's)
   double friction = -1;            // [-] grain-grain Coulomb coefficient
   double wall_friction = -1;       // [-] grain-wall Coulomb coefficient
@@ -73,6 +76,7 @@ struct BiaxialResult {
   // Lateral servo during the shear, every step: mean of sigma_3 / confining - 1
   // and the largest |sigma_side / confining - 1| of either side wall.
   double lateral_mean_error = 0, lateral_max_error = 0;
+  ServoAccuracy left_accuracy, right_accuracy;  // each side wall, windowed (servo_accuracy.hpp)
   double capped_fraction = 0;       // [-] share of shear steps with a side wall at the speed cap
   double max_inertial = 0;          // [-] largest during the shear
   double max_depth_run = 0;         // [m]

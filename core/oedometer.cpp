@@ -82,6 +82,7 @@ OedometerConfig read_oedometer_config(ConfigFile& file) {
     c.hold_relaxation = t.number("relaxation", c.hold_relaxation, Range::positive);
     if (c.hold_relaxation >= 2) t.fail("relaxation", "must be in (0, 2): the gain law is unstable beyond (servo.hpp)");
     c.hold_integral_ratio = t.number("integral_ratio", c.hold_integral_ratio, Range::non_negative);
+    c.hold_window = t.number("window", c.hold_window, Range::non_negative);
     if (c.max_stress > 0 && c.hold_stress > c.max_stress) t.fail("stress", "must be <= stop.max_stress");
     t.finish();
   }
@@ -133,6 +134,7 @@ std::string to_toml(const OedometerConfig& c) {
     << "[index]\nstress_min = " << c.index_stress_min << "  # Pa\nstress_max = " << c.index_stress_max
     << "  # Pa\n\n[safety]\nmax_depth_fraction = " << c.max_depth_fraction << "\n\n[hold]\nstress = " << c.hold_stress
     << "  # Pa, 0: off\nduration = " << c.hold_duration << "  # s\nrelaxation = " << c.hold_relaxation << "\nintegral_ratio = " << c.hold_integral_ratio
+    << "\nwindow = " << c.hold_window << "  # s, 0: inertial time"
     << "\n\n[cycle]\nunload_at = " << c.unload_at << "  # Pa, 0: off\nunload_to = " << c.unload_to << "  # Pa\n";
   return o.str();
 }
@@ -285,6 +287,7 @@ struct Path {
   double sum = 0;       // [-] sum over hold steps of sigma_v / target - 1
   std::int64_t n = 0;   // hold steps
   double y0 = 0;        // [m] piston at the start of the hold
+  double window = 0;    // [s] of the hold's accuracy (hold.window or the inertial time)
 };
 
 double box_void_ratio(const World& w, const Box& box) {
@@ -316,7 +319,7 @@ void follow_path(Path& p, World& w, const Box& box, const OedometerConfig& c, Ho
       if (p.hold_pending && sigma >= c.hold_stress) {
         p.hold_pending = false;
         switch_to(p, OedometerBranch::hold, w, box, c);
-        h = {true, w.time(), w.time(), 0, 0, box_void_ratio(w, box), 0, 0};
+        h = {true, w.time(), w.time(), 0, 0, servo_accuracy(p.window, w.dt()), box_void_ratio(w, box), 0, 0};
         p.y0 = w.walls()[box.lid].a.y();
       } else if (p.cycle_pending && sigma >= c.unload_at) {
         p.cycle_pending = false;
@@ -327,6 +330,7 @@ void follow_path(Path& p, World& w, const Box& box, const OedometerConfig& c, Ho
       const double err = sigma / c.hold_stress - 1;
       p.sum += err, ++p.n;
       h.max_error = std::max(h.max_error, std::abs(err));
+      add_step(h.accuracy, err);
       if (w.time() - h.start >= c.hold_duration) {
         finish_hold(p, w, box, h, h0);
         switch_to(p, OedometerBranch::load, w, box, c);
@@ -370,14 +374,15 @@ void stop_if_blown_up(const Diagnosis& dg, const RunDirectory& dir, const std::s
   throw SimulationError(dg.message + "; timeseries.csv written (the oedometer keeps no checkpoint: rerun it)");
 }
 
-Json hold_json(const OedometerConfig& c, const HoldResult& h) {
+Json hold_json(const OedometerConfig& c, const HoldResult& h, double dt) {
   Json j;
   j.num("stress_Pa", c.hold_stress).num("duration_s", c.hold_duration).boolean("done", h.done);
   if (!h.done) return j;
   j.num("start_s", h.start).num("end_s", h.end).num("mean_error", h.mean_error).num("max_error", h.max_error)
       .num("void_ratio_start", h.e_start).num("void_ratio_end", h.e_end).num("creep_strain", h.creep_strain)
       .str("definition", "every step of the hold: mean of sigma_v / stress - 1 and the largest |sigma_v / stress - 1|; "
-                         "creep_strain = piston travel during the hold / initial height");
+                         "creep_strain = piston travel during the hold / initial height")
+      .obj("accuracy", accuracy_json(h.accuracy, dt));
   return j;
 }
 
@@ -422,7 +427,7 @@ Json summary_json(const OedometerConfig& c, const std::string& packing, const Oe
       .str("inertial_number", "I = (v_piston / H) d sqrt(rho / sigma_v), largest once sigma_v >= 1% of its final value")
       .num("max_penetration_during_run_m", r.max_depth_run)
       .num("energy_residual_over_piston_work", r.energy_residual)
-      .obj("hold", hold_json(c, r.hold)).obj("cycle", cycle_json(c, r))
+      .obj("hold", hold_json(c, r.hold, w.dt())).obj("cycle", cycle_json(c, r))
       .str("void_ratio_method", "box: e = (W H - A_solids) / A_solids, H = piston - base, soft grains at their current area")
       .obj("profile_s", profile_json(w.profile()));
   return s;
@@ -453,6 +458,7 @@ OedometerResult run_oedometer(const OedometerConfig& c, const std::string& packi
   Path path;
   path.hold_pending = c.hold_stress > 0;
   path.cycle_pending = c.unload_at > 0;
+  if (c.hold_stress > 0) path.window = c.hold_window > 0 ? c.hold_window : inertial_time(d, pk.density, c.hold_stress);
   while (w.time() < c.max_time) {
     try {
       w.step();

@@ -6,6 +6,7 @@
 // K0, void ratio, coordination and penetration until a target relative
 // density, stress or strain.
 #include "core/deposition.hpp"
+#include "core/servo_accuracy.hpp"
 
 #include <limits>
 #include <functional>
@@ -47,6 +48,8 @@ struct OedometerConfig {
   double hold_relaxation = 0.5;    // [-] alpha of the servo gain law, (0, 2)
   double hold_integral_ratio = 0;  // [-] N of the servo's integral part (servo.hpp); 0: proportional
                                    //     only (a creeping sample needs little speed: the lag is small)
+  double hold_window = 0;          // [s] window of the servo's accuracy (servo_accuracy.hpp); 0: the
+                                   //     inertial time d sqrt(rho / hold.stress)
   // [cycle]: once sigma_v reaches unload_at the piston reverses (same speed) until
   // sigma_v <= unload_to, then reloads; past unload_at again it is virgin loading.
   double unload_at = 0;            // [Pa] 0: no cycle
@@ -82,11 +85,13 @@ struct CompactionIndex {
 };
 
 // The hold (creep) stage, from every step of it: the servo's accuracy as the
-// time average of sigma_v / target - 1 and the largest |sigma_v / target - 1|.
+// time average of sigma_v / target - 1 and the largest |sigma_v / target - 1|,
+// and on the windowed stress (servo_accuracy.hpp: the criterion of the hold).
 struct HoldResult {
   bool done = false;
   double start = 0, end = 0;              // [s]
   double mean_error = 0, max_error = 0;   // [-]
+  ServoAccuracy accuracy;                 // windowed error, steps outside 1%, longest excursion (state)
   double e_start = 0, e_end = 0;          // [-] box void ratio at the start and end
   double creep_strain = 0;                // [-] piston travel in the hold / initial height
 };

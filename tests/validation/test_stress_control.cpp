@@ -22,10 +22,13 @@ constexpr double kDeg = 180 / std::numbers::pi;
 
 // 80 rigid disks, mean d = 4 cm in 8 sizes from 3.2 to 4.8 cm (equal disks
 // dropped from a grid stack into columns), settled in a 0.4 m box; deposited
-// once for the file.
+// once per test process, in a directory of the test's own (ctest runs the
+// tests of this file side by side: a shared directory would be rewritten
+// under a running test).
 const std::string& packing() {
   static const std::string dir = [] {
-    const std::string d = (fs::temp_directory_path() / "softgrain_stress_control_packing").string();
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    const std::string d = (fs::temp_directory_path() / ("softgrain_stress_control_packing_" + test)).string();
     DepositionConfig c;
     c.count = 80;
     c.disk_fraction = 1;
