@@ -369,8 +369,8 @@ Json summary_json(const BiaxialConfig& c, const std::string& packing, const Depo
       .num("capped_fraction", r.capped_fraction)
       .str("definition", "every shear step: mean of sigma_3 / confining - 1 (time average), largest "
                          "|sigma_side / confining - 1| of either side wall, share of steps at the speed cap")
-      .obj("left_accuracy", accuracy_json(r.left_accuracy, w.dt()))
-      .obj("right_accuracy", accuracy_json(r.right_accuracy, w.dt()));
+      .obj("left_accuracy", accuracy_json(r.left_accuracy))
+      .obj("right_accuracy", accuracy_json(r.right_accuracy));
   contacts.integer("contacts", t2.contacts).integer("rr", t2.nc_rr).integer("rs", t2.nc_rs).integer("ss", t2.nc_ss)
       .integer("single", t2.single).integer("multiple", t2.multiple).num("z", t2.z);
   start.num("height_m", r.h0).num("width_m", r.w0).num("void_ratio", r.e0).num("time_s", r.consolidation_end);

@@ -374,7 +374,7 @@ void stop_if_blown_up(const Diagnosis& dg, const RunDirectory& dir, const std::s
   throw SimulationError(dg.message + "; timeseries.csv written (the oedometer keeps no checkpoint: rerun it)");
 }
 
-Json hold_json(const OedometerConfig& c, const HoldResult& h, double dt) {
+Json hold_json(const OedometerConfig& c, const HoldResult& h) {
   Json j;
   j.num("stress_Pa", c.hold_stress).num("duration_s", c.hold_duration).boolean("done", h.done);
   if (!h.done) return j;
@@ -382,7 +382,7 @@ Json hold_json(const OedometerConfig& c, const HoldResult& h, double dt) {
       .num("void_ratio_start", h.e_start).num("void_ratio_end", h.e_end).num("creep_strain", h.creep_strain)
       .str("definition", "every step of the hold: mean of sigma_v / stress - 1 and the largest |sigma_v / stress - 1|; "
                          "creep_strain = piston travel during the hold / initial height")
-      .obj("accuracy", accuracy_json(h.accuracy, dt));
+      .obj("accuracy", accuracy_json(h.accuracy));
   return j;
 }
 
@@ -427,7 +427,7 @@ Json summary_json(const OedometerConfig& c, const std::string& packing, const Oe
       .str("inertial_number", "I = (v_piston / H) d sqrt(rho / sigma_v), largest once sigma_v >= 1% of its final value")
       .num("max_penetration_during_run_m", r.max_depth_run)
       .num("energy_residual_over_piston_work", r.energy_residual)
-      .obj("hold", hold_json(c, r.hold, w.dt())).obj("cycle", cycle_json(c, r))
+      .obj("hold", hold_json(c, r.hold)).obj("cycle", cycle_json(c, r))
       .str("void_ratio_method", "box: e = (W H - A_solids) / A_solids, H = piston - base, soft grains at their current area")
       .obj("profile_s", profile_json(w.profile()));
   return s;

@@ -12,6 +12,7 @@ double inertial_time(double d, double rho, double sigma) { return d * std::sqrt(
 ServoAccuracy servo_accuracy(double window, double dt, double tolerance) {
   ServoAccuracy a;
   a.tolerance = tolerance;
+  a.dt = dt;
   a.block_steps = std::max(1, static_cast<int>(std::lround(window / (ServoAccuracy::kBlocks * dt))));
   return a;
 }
@@ -39,12 +40,13 @@ void add_step(ServoAccuracy& a, double e) {
   a.max_window = std::max(a.max_window, std::abs(s / (ServoAccuracy::kBlocks * a.block_steps)));
 }
 
-double window_seconds(const ServoAccuracy& a, double dt) { return ServoAccuracy::kBlocks * a.block_steps * dt; }
+double window_seconds(const ServoAccuracy& a) { return ServoAccuracy::kBlocks * a.block_steps * a.dt; }
 
-Json accuracy_json(const ServoAccuracy& a, double dt) {
+Json accuracy_json(const ServoAccuracy& a) {
+  const double dt = a.dt;
   const double n = a.steps > 0 ? static_cast<double>(a.steps) : 1;
   Json j;
-  j.num("tolerance", a.tolerance).num("window_s", window_seconds(a, dt))
+  j.num("tolerance", a.tolerance).num("window_s", window_seconds(a))
       .integer("window_steps", std::int64_t{ServoAccuracy::kBlocks} * a.block_steps).integer("windows", a.windows)
       .num("windowed_max_error", a.windows > 0 ? a.max_window : NAN)
       .num("steps_outside_fraction", static_cast<double>(a.outside) / n)

@@ -29,6 +29,7 @@ struct ServoAccuracy {
   static constexpr int kBlocks = 16;
   // Set at the start of the stage.
   double tolerance = 0.01;  // [-] on |e| (the 1%)
+  double dt = 0;            // [s] the step
   int block_steps = 1;      // steps per sub-block: the window is kBlocks x block_steps steps
   // State, accumulated every step.
   std::int64_t steps = 0;
@@ -52,9 +53,9 @@ ServoAccuracy servo_accuracy(double window, double dt, double tolerance = 0.01);
 // e = sigma / target - 1 of this step.
 void add_step(ServoAccuracy& a, double e);
 // [s] the window actually used: kBlocks x block_steps x dt.
-double window_seconds(const ServoAccuracy& a, double dt);
+double window_seconds(const ServoAccuracy& a);
 // summary.json object: window, windowed max error, share of steps outside,
 // longest excursion, with their definition.
-Json accuracy_json(const ServoAccuracy& a, double dt);
+Json accuracy_json(const ServoAccuracy& a);
 
 }  // namespace sg

@@ -4,6 +4,7 @@
 // walls), and the oedometer's unload-reload branch.
 #include "core/biaxial.hpp"
 #include "core/oedometer.hpp"
+#include "core/servo_accuracy.hpp"
 
 #include <gtest/gtest.h>
 
@@ -117,6 +118,58 @@ TEST(OedometerHold, ServoHoldsTheStressWithinOnePercentOnAverage) {
   int holds = 0;
   for (const OedometerRecord& q : r.records) holds += q.branch == OedometerBranch::hold;
   EXPECT_GE(holds, 450);  // 0.5 s / 1 ms
+}
+
+// The criterion of "holds the target within 1%" (docs/biaxial.md "Holding a
+// stress"): the wall stress averaged over the inertial time
+// t_i = d sqrt(rho / target) (the shortest time a quasi-static stress is
+// defined on: a grain's rearrangement; 20.5 ms = 160 steps here) stays within
+// 1% of the target at all times, and every excursion of a single step beyond
+// 1% (a force chain buckling) is removed within t_i.
+void expect_holds(const ServoAccuracy& a, double t_i, const std::string& what) {
+  const double dt = a.dt;
+  std::cout << what << ": window " << window_seconds(a) << " s (" << a.windows << " windows), windowed max "
+            << a.max_window << ", per-step max " << a.max_step << ", steps outside 1% "
+            << static_cast<double>(a.outside) / static_cast<double>(a.steps) << ", longest excursion "
+            << a.longest_excursion * dt << " s\n";
+  EXPECT_NEAR(window_seconds(a), t_i, 0.05 * t_i) << what;  // the window is the inertial time
+  EXPECT_GT(a.windows, 100) << what;
+  EXPECT_LT(a.max_window, 0.01) << what;
+  EXPECT_LT(a.longest_excursion * dt, t_i) << what;
+}
+
+// The hold of the test above, quasi-static (the piston speed in the hold is
+// that of creep, I ~ 1e-5; loading before it at I ~ 5e-3). Measured: windowed
+// max 0.88%, longest excursion 7.9 ms (62 steps).
+TEST(OedometerHold, WindowedStressWithinOnePercentOfTheTarget) {
+  OedometerConfig c;
+  c.velocity = 0.01;      // [m/s]
+  c.hold_stress = 10e3;   // [Pa]
+  c.hold_duration = 0.5;  // [s]
+  c.max_stress = 10e3;
+  const OedometerResult r = oedometer(c, "softgrain_oedometer_hold_window");
+  ASSERT_TRUE(r.hold.done);
+  const double t_i = inertial_time(0.04, 2650, c.hold_stress);  // [s] d = 4 cm, rigid disks 2650 kg/m^3
+  expect_holds(r.hold.accuracy, t_i, "oedometer hold");
+}
+
+// The side walls of the biaxial shear (I < 6e-4) by the same criterion.
+// NOT MET (disabled, docs/biaxial.md "Holding a stress"): when a force chain
+// buckles the sample contracts laterally faster than the servo brings the
+// walls in, and the side stress stays 5-40% low for 50-200 ms (2.5-10 t_i).
+// Measured (mu = 0 / 0.5): windowed max 0.21 / 0.13 at t_i (0.12 / 0.086 at
+// 4 t_i), steps outside 1% 48% / 34%, longest excursion 0.15 / 0.21 s. The
+// law with the dashpot's memory (branch issue-11v-law) cuts the steps outside
+// to 6.6% / 1.7% but not the windowed error (0.21 / 0.33: the walls are then
+// at the speed cap while the sample collapses).
+TEST(Biaxial, DISABLED_SideWallsHoldTheConfiningStressOverTheInertialTime) {
+  for (double mu : {0.0, 0.5}) {
+    const BiaxialResult b = shear_at(mu, "softgrain_biaxial_window_mu" + std::to_string(mu));
+    EXPECT_LT(b.max_inertial, 1e-3);
+    const double t_i = inertial_time(0.04, 2650, 10e3);
+    expect_holds(b.left_accuracy, t_i, "biaxial left wall, mu " + std::to_string(mu));
+    expect_holds(b.right_accuracy, t_i, "biaxial right wall, mu " + std::to_string(mu));
+  }
 }
 
 // Unload-reload: unloading a granular packing is elastic (contacts relax,
