@@ -186,6 +186,7 @@ struct Path {
   double sum = 0;       // [-] sum over hold steps of sigma_v / target - 1
   std::int64_t n = 0;   // hold steps
   double y0 = 0;        // [m] piston at the start of the hold
+  double window = 0;    // [s] of the hold's accuracy (hold.window or the inertial time)
 };
 
 double box_void_ratio(const World& w, const Box& box) {
@@ -217,7 +218,7 @@ void follow_path(Path& p, World& w, const Box& box, const OedometerConfig& c, Ho
       if (p.hold_pending && sigma >= c.hold_stress) {
         p.hold_pending = false;
         switch_to(p, OedometerBranch::hold, w, box, c);
-        h = {true, w.time(), w.time(), 0, 0, box_void_ratio(w, box), 0, 0};
+        h = {true, w.time(), w.time(), 0, 0, servo_accuracy(p.window, w.dt()), box_void_ratio(w, box), 0, 0};
         p.y0 = w.walls()[box.lid].a.y();
       } else if (p.cycle_pending && sigma >= c.unload_at) {
         p.cycle_pending = false;
@@ -228,6 +229,7 @@ void follow_path(Path& p, World& w, const Box& box, const OedometerConfig& c, Ho
       const double err = sigma / c.hold_stress - 1;
       p.sum += err, ++p.n;
       h.max_error = std::max(h.max_error, std::abs(err));
+      add_step(h.accuracy, err);
       if (w.time() - h.start >= c.hold_duration) {
         finish_hold(p, w, box, h, h0);
         switch_to(p, OedometerBranch::load, w, box, c);
@@ -272,7 +274,8 @@ Json hold_json(const OedometerConfig& c, const HoldResult& h) {
   j.num("start_s", h.start).num("end_s", h.end).num("mean_error", h.mean_error).num("max_error", h.max_error)
       .num("void_ratio_start", h.e_start).num("void_ratio_end", h.e_end).num("creep_strain", h.creep_strain)
       .str("definition", "every step of the hold: mean of sigma_v / stress - 1 and the largest |sigma_v / stress - 1|; "
-                         "creep_strain = piston travel during the hold / initial height");
+                         "creep_strain = piston travel during the hold / initial height")
+      .obj("accuracy", accuracy_json(h.accuracy));
   return j;
 }
 
@@ -369,6 +372,7 @@ ProtocolState to_state(const Progress& p, const std::string& config) {
               {"hold_mean_error", h.mean_error}, {"hold_max_error", h.max_error},
               {"hold_void_ratio_start", h.e_start}, {"hold_void_ratio_end", h.e_end},
               {"hold_creep_strain", h.creep_strain}};
+  for (const auto& [k, v] : accuracy_state(h.accuracy)) s.values.emplace_back("hold_accuracy_" + k, v);
   for (const OedometerRecord& q : p.r.records) put_record(q, s.table);
   s.table_width = record_width;
   return s;
@@ -399,6 +403,7 @@ Progress from_state(const ProtocolState& s, const std::string& file) {
     h.mean_error = s.value("hold_mean_error"), h.max_error = s.value("hold_max_error");
     h.e_start = s.value("hold_void_ratio_start"), h.e_end = s.value("hold_void_ratio_end");
     h.creep_strain = s.value("hold_creep_strain");
+    h.accuracy = accuracy_from_state([&](const std::string& k) { return s.value("hold_accuracy_" + k); });
   } catch (const std::out_of_range& e) {
     throw InputError(file, 0, "protocol", e.what());
   }
@@ -539,6 +544,13 @@ OedometerResult run_loop(Session& s, Progress pr) {
   return finish(s, pr);
 }
 
+// [s] the hold's accuracy window (core/servo_accuracy.hpp): hold.window or
+// the inertial time at the hold stress; 0 without a hold.
+double hold_window(const OedometerConfig& c, const DepositionConfig& pk) {
+  if (!(c.hold_stress > 0)) return 0;
+  return c.hold_window > 0 ? c.hold_window : inertial_time(pk.diameter, pk.density, c.hold_stress);
+}
+
 double weight_of(const World& w) {
   double g = 0;
   for (std::size_t i = 0; i < w.bodies().size(); ++i) g += w.bodies().mass[i] * 9.81;
@@ -593,6 +605,7 @@ OedometerResult run_oedometer(const OedometerConfig& c, const std::string& packi
   pr.next_checkpoint = c.checkpoint_interval;
   pr.path.hold_pending = c.hold_stress > 0;
   pr.path.cycle_pending = c.unload_at > 0;
+  pr.path.window = hold_window(c, pk);
   return run_loop(s, pr);
 }
 
@@ -619,7 +632,8 @@ OedometerResult resume_oedometer(const RunOptions& o) {
   if (config_fixed_part(state.config) != config_fixed_part(config))
     throw InputError(cfg, 0, "", "differs from the configuration of checkpoint " + path +
                                      " (only stop.max_time may change for an exact continuation)");
-  const Progress pr = from_state(state, path);
+  Progress pr = from_state(state, path);
+  pr.path.window = hold_window(c, pk);
   if (!pr.r.stop_reason.empty())
     throw InputError(o.out_dir, 0, "", "the run already met its stop criterion: nothing to resume");
   if (w.time() >= c.max_time)

@@ -70,6 +70,7 @@ OedometerConfig read_oedometer_config(ConfigFile& file) {
     c.hold_relaxation = t.number("relaxation", c.hold_relaxation, Range::positive);
     if (c.hold_relaxation >= 2) t.fail("relaxation", "must be in (0, 2): the gain law is unstable beyond (servo.hpp)");
     c.hold_integral_ratio = t.number("integral_ratio", c.hold_integral_ratio, Range::non_negative);
+    c.hold_window = t.number("window", c.hold_window, Range::non_negative);
     if (c.max_stress > 0 && c.hold_stress > c.max_stress) t.fail("stress", "must be <= stop.max_stress");
     t.finish();
   }
@@ -108,6 +109,7 @@ std::string to_toml(const OedometerConfig& c) {
     << "[index]\nstress_min = " << c.index_stress_min << "  # Pa\nstress_max = " << c.index_stress_max
     << "  # Pa\n\n[safety]\nmax_depth_fraction = " << c.max_depth_fraction << "\n\n[hold]\nstress = " << c.hold_stress
     << "  # Pa, 0: off\nduration = " << c.hold_duration << "  # s\nrelaxation = " << c.hold_relaxation << "\nintegral_ratio = " << c.hold_integral_ratio
+    << "\nwindow = " << c.hold_window << "  # s, 0: inertial time"
     << "\n\n[cycle]\nunload_at = " << c.unload_at << "  # Pa, 0: off\nunload_to = " << c.unload_to << "  # Pa\n";
   return o.str();
 }

@@ -99,6 +99,9 @@ TEST(OedometerResume, StoppedInTheHoldAndInTheCycleEqualsStraightRun) {
   EXPECT_EQ(got.r.hold.mean_error, ref.r.hold.mean_error);
   EXPECT_EQ(got.r.hold.max_error, ref.r.hold.max_error);
   EXPECT_EQ(got.r.hold.creep_strain, ref.r.hold.creep_strain);
+  EXPECT_EQ(got.r.hold.accuracy.windows, ref.r.hold.accuracy.windows);
+  EXPECT_EQ(got.r.hold.accuracy.max_window, ref.r.hold.accuracy.max_window);
+  EXPECT_EQ(got.r.hold.accuracy.longest_excursion, ref.r.hold.accuracy.longest_excursion);
   EXPECT_EQ(got.r.index.slope_log, ref.r.index.slope_log);
   EXPECT_EQ(got.r.unload.modulus, ref.r.unload.modulus);
   EXPECT_EQ(got.r.reload.modulus, ref.r.reload.modulus);
