@@ -9,10 +9,14 @@ DEPS  := cmake g++ make pkg-config libeigen3-dev libcgal-dev libgmp-dev libmpfr-
          libboost-dev libsuitesparse-dev libopencv-dev libtomlplusplus-dev libcli11-dev \
          libhdf5-dev libgtest-dev libbenchmark-dev libopenmpi-dev openmpi-bin python3
 
-.PHONY: deps build demo test bench asan clean
+# The benchmark's peers: LAMMPS (2000 disks) and scipy/scikit-image (pores).
+BENCH_DEPS := lammps python3-scipy python3-skimage python3-pil
 
-deps:
-	@missing=$$(for p in $(DEPS); do dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "ok installed" || echo $$p; done); \
+.PHONY: deps bench-deps build demo test bench asan clean
+
+deps bench-deps: PKGS = $(if $(filter bench-deps,$@),$(BENCH_DEPS),$(DEPS))
+deps bench-deps:
+	@missing=$$(for p in $(PKGS); do dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "ok installed" || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "installing: $$missing"; \
 	  export DEBIAN_FRONTEND=noninteractive; \
@@ -31,7 +35,7 @@ demo: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-bench: build
+bench: build bench-deps
 	$(BUILD)/tests/bench/softgrain_bench $(BUILD)/bench.csv
 
 asan: deps

@@ -2,8 +2,10 @@
 //   softgrain_bench [OUT.csv] [--steps N]   (N: disk steps, default 50 000)
 // 1. 400 angular grains, seed-001 parameters: the whole deposition, from the
 //    grid to the equilibrium criterion (free fall and dense packing alike).
-// 2. 2000 rigid disks, the system of shared/bench (LAMMPS peer input), with
+// 2. 2000 rigid disks, the system of tests/bench/peer (LAMMPS peer input), with
 //    LAMMPS run on the same machine in the same benchmark when `lmp` exists.
+//    Then the node-to-segment narrow phase on its final packing: ns per
+//    candidate pair (the packing at rest, every candidate pair tested).
 // 3. The EFG internal-force kernel of soft grains, 1 and 2 threads.
 // 4. Pore pixelization of a 2000-grain snapshot, and the scipy/scikit-image
 //    peer on the same mask (bench_pores.hpp); --snapshot PATH to use another.
@@ -13,6 +15,7 @@
 #include "bench_efg.hpp"
 #include "bench_pores.hpp"
 #include "core/deposition.hpp"
+#include "core/oedometer.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -43,8 +46,26 @@ Row angular_400() {
               std::to_string(r.time) + " s simulated"};
 }
 
+// The narrow phase of the settled 400-grain packing (angular_400's run
+// directory): detect_contacts repeated, its narrow-phase stage time over the
+// candidate pairs it tested.
+Row narrow_phase_400(const std::string& run_dir, int calls) {
+  sg::DepositionConfig pk;
+  sg::World w = sg::load_packing(run_dir, pk);
+  w.profile() = {};
+  long long pairs = 0;
+  for (int k = 0; k < calls; ++k) {
+    w.detect_contacts();
+    pairs += static_cast<long long>(w.pairs().size());
+  }
+  const double s = w.profile()[sg::Stage::narrow_phase];
+  Row r{"narrow_phase_400_angular", 400, calls, s, std::to_string(pairs / calls) + " candidate pairs (ns/qp: per pair)"};
+  r.per_item_ns = 1e9 * s / static_cast<double>(pairs);
+  return r;
+}
+
 Row disks_2000(int steps) {
-  // shared/bench/README.md: k = 1e6 N/m per contact, dt = 2e-5 s, mu = 0.5.
+  // tests/bench/peer/README.md: k = 1e6 N/m per contact, dt = 2e-5 s, mu = 0.5.
   sg::DepositionConfig c;
   c.count = 2000;
   c.disk_fraction = 1.0;
@@ -73,7 +94,7 @@ std::string deposited(const std::string& config, const std::string& dir) {
 }
 
 Row lammps_2000(int steps) {
-  const std::string in = std::string(SOFTGRAIN_SOURCE_DIR) + "/../shared/bench/lammps_disk_deposition_2d.in";
+  const std::string in = std::string(SOFTGRAIN_SOURCE_DIR) + "/tests/bench/peer/lammps_disk_deposition_2d.in";
   if (std::system("command -v lmp > /dev/null 2>&1") != 0) return {"lammps_2000_disks", 2000, 0, 0, "lmp not installed"};
   const std::string cmd = "sed 's/^run 50000/run " + std::to_string(steps) + "/' " + in +
                           " > /tmp/sg_lmp.in && lmp -in /tmp/sg_lmp.in -log none > /dev/null 2>&1";
@@ -94,7 +115,10 @@ int main(int argc, char** argv) {
     else out = a;
   }
   std::vector<Row> rows;
-  if (only.empty() || only == "angular") rows.push_back(angular_400());
+  if (only.empty() || only == "angular") {
+    rows.push_back(angular_400());
+    rows.push_back(narrow_phase_400("/tmp/softgrain_bench_400", 200));
+  }
   double ours = 0, peer = 0;
   if (only.empty() || only == "disks") {
     rows.push_back(disks_2000(steps));
