@@ -117,10 +117,29 @@ double parse_value(const std::string& file, long line, const std::string& col, c
   return v;
 }
 
+// The whole CSV, read in chunks up to a cap: a path from the manifest may
+// name anything, and /dev/zero never ends a line. 64 MiB is ~2 million rows,
+// far beyond a measured series.
+std::string read_csv_text(const std::string& file) {
+  constexpr std::size_t cap = std::size_t(64) << 20, chunk = std::size_t(1) << 16;
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) throw InputError(file, 0, "file", "is a directory, not the series CSV");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file, 0, "file", "cannot read the series CSV");
+  std::string text;
+  while (in) {
+    const std::size_t at = text.size();
+    text.resize(at + chunk);
+    in.read(text.data() + at, static_cast<std::streamsize>(chunk));
+    text.resize(at + static_cast<std::size_t>(in.gcount()));
+    if (text.size() > cap) throw InputError(file, 0, "file", "larger than 64 MiB: not a series of observations");
+  }
+  return text;
+}
+
 // Rows of one CSV: a header naming the columns, then one observation per line.
 void read_rows(Series& s, const std::vector<ColumnSpec>& cols) {
-  std::ifstream in(s.file);
-  if (!in) throw InputError(s.file, 0, "file", "cannot read the series CSV");
+  std::istringstream in(read_csv_text(s.file));
   std::string text;
   long line = 0;
   std::map<std::string, int> at;
@@ -129,7 +148,9 @@ void read_rows(Series& s, const std::vector<ColumnSpec>& cols) {
     if (text.find_first_not_of(" \t\r") == std::string::npos || text[0] == '#') continue;
     const std::vector<std::string> cells = split_csv(text);
     if (at.empty()) {  // the header
-      for (std::size_t i = 0; i < cells.size(); ++i) at[cells[i]] = static_cast<int>(i);
+      for (std::size_t i = 0; i < cells.size(); ++i)
+        if (!at.emplace(cells[i], static_cast<int>(i)).second)
+          throw InputError(s.file, line, cells[i].empty() ? "(empty name)" : cells[i], "named twice in the header");
       for (const ColumnSpec& c : cols)
         if (!at.count(c.name)) throw InputError(s.file, line, c.name, "missing column (the manifest states its unit)");
       continue;

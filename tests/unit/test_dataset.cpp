@@ -83,6 +83,9 @@ TEST(Dataset, BadInputNamesFileLineAndColumn) {
       {m, "sigma_v,void_ratio,sigma_h\n1,0.30,0.5\n2,nan,1.0\n4,0.27,2.1\n", "srm0.csv:3: void_ratio: NaN"},
       {m, "sigma_v,void_ratio,sigma_h\n1,0.30,0.5\n2,abc,1.0\n4,0.27,2.1\n", "srm0.csv:3: void_ratio: not a number"},
       {m, "sigma_v,void_ratio,sigma_h\n1,0.30\n", "srm0.csv:2: row: 2 cells"},
+      // A repeated header name: the rows have more cells than distinct columns.
+      {m, "sigma_v,void_ratio,sigma_h,sigma_h\n1,0.30,0.5\n2,0.29,1.0\n4,0.27,2.1\n", "srm0.csv:1: sigma_h: named twice"},
+      {with("file = \"srm0.csv\"", "file = \"/dev/zero\""), kCsv, "/dev/zero: file: larger than 64 MiB"},
       {with("test = \"oedometer\"", "test = \"triaxial\""), kCsv, "series[0].test: \"triaxial\": the simulator runs only"},
       {with("width = 0.2", "width = 0.05"), kCsv, "series[0].width: narrower than 5 grain diameters"},
       {with("piston_speed = 0.01", "piston_speed = -1"), kCsv, "series[0].piston_speed: must be > 0"},
