@@ -1,10 +1,8 @@
 #include "core/checkpoint.hpp"
 
 #include "core/h5io.hpp"
+#include "core/run_output.hpp"
 #include "core/state_hash.hpp"
-
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -141,14 +139,12 @@ std::string read_all(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-void seal(const std::string& path) {
+// The tag goes into the user block of the image in memory, before any byte
+// reaches the disk.
+void seal(std::string& bytes) {
   char tag[64];
-  std::snprintf(tag, sizeof tag, "%s%016llx\n", seal_tag, static_cast<unsigned long long>(fnv1a(read_all(path), seal_size)));
-  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
-  f.seekp(0);
-  f.write(tag, static_cast<std::streamsize>(std::strlen(tag)));
-  f.flush();
-  if (!f) throw std::runtime_error("cannot seal checkpoint " + path + " (disk full?)");
+  std::snprintf(tag, sizeof tag, "%s%016llx\n", seal_tag, static_cast<unsigned long long>(fnv1a(bytes, seal_size)));
+  bytes.replace(0, std::strlen(tag), tag);
 }
 
 void check_seal(const std::string& path) {
@@ -161,11 +157,11 @@ void check_seal(const std::string& path) {
   need(bytes.compare(tag.size(), 16, want) == 0, path, "", "checksum mismatch (truncated or damaged file)");
 }
 
-void write_file(const World& w, const ProtocolState& p, const std::string& path) {
+// The file's bytes, built in memory: HDF5 never meets a full disk (core/h5io.hpp).
+std::string write_file(const World& w, const ProtocolState& p) {
   Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
   H5Pset_userblock(fcpl, seal_size);
-  Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose);
-  if (file < 0) throw std::runtime_error("cannot create checkpoint " + path);
+  h5::MemoryFile file(fcpl);
   h5::attr_str(file, "schema", "softgrain-checkpoint");
   h5::attr<std::int32_t>(file, "schema_version", checkpoint_schema_version);
   h5::attr_str(file, "softgrain_version", SOFTGRAIN_VERSION);
@@ -180,16 +176,7 @@ void write_file(const World& w, const ProtocolState& p, const std::string& path)
   write_energy(h.energy, file);
   write_broad_phase(h, file);
   write_protocol(p, file);
-  if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("cannot flush checkpoint " + path);
-}
-
-// The data on disk before the rename: a crash after it finds a whole file.
-void sync_file(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) throw std::runtime_error("cannot reopen " + path);
-  const int rc = ::fsync(fd);
-  ::close(fd);
-  if (rc != 0) throw std::runtime_error("cannot sync " + path + " (disk full?)");
+  return file.image();
 }
 
 // --- reading -----------------------------------------------------------------
@@ -354,19 +341,11 @@ void check_header(hid_t file, const std::string& f, const World& w) {
 }  // namespace
 
 void write_checkpoint(const World& w, const ProtocolState& p, const std::string& path) {
-  const std::string tmp = path + ".tmp";
-  try {
-    write_file(w, p, tmp);
-    seal(tmp);
-    sync_file(tmp);
-  } catch (...) {
-    std::remove(tmp.c_str());  // the previous checkpoint stays the newest
-    throw;
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
-  }
+  std::string bytes = write_file(w, p);
+  seal(bytes);
+  // fsync'ed before the rename (a crash after it finds a whole file); a
+  // failed write (full disk) removes PATH.tmp: the previous checkpoint stays the newest.
+  write_file_atomic(path, bytes, true);
 }
 
 ProtocolState read_checkpoint(const std::string& path, World& w) {

@@ -12,7 +12,7 @@ namespace sg::h5 {
 
 namespace {
 void check(herr_t e, const char* what) {
-  if (e < 0) throw std::runtime_error(std::string("HDF5: cannot write ") + what + " (disk full?)");
+  if (e < 0) throw std::runtime_error(std::string("HDF5: cannot write ") + what);
 }
 
 hid_t untimed(hid_t plist_class) {
@@ -42,6 +42,39 @@ hid_t open_dataset(hid_t loc, const std::string& path, const std::string& file) 
   return set;
 }
 }  // namespace
+
+MemoryFile::MemoryFile(hid_t fcpl) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // failures are reported once, by the caller
+  // Each file its own name: HDF5 refuses to create a file it has open.
+  static long count = 0;
+  const std::string name = "softgrain-memory-" + std::to_string(++count);
+  Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  H5Pset_fapl_core(fapl, std::size_t(1) << 20, false);  // grows by 1 MiB, never touches disk
+  id_ = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+  if (id_ < 0) throw std::runtime_error("HDF5: cannot create a file in memory");
+}
+
+MemoryFile::~MemoryFile() {
+  if (id_ >= 0) H5Fclose(id_);
+}
+
+std::string MemoryFile::image() {
+  if (H5Fflush(id_, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("HDF5: cannot flush a file in memory");
+  // The image starts at the superblock: a user block goes in front of it,
+  // zeroed, as on a file HDF5 writes itself.
+  hsize_t user_block = 0;
+  {
+    Id fcpl(H5Fget_create_plist(id_), H5Pclose);
+    if (fcpl < 0 || H5Pget_userblock(fcpl, &user_block) < 0) throw std::runtime_error("HDF5: cannot read the user block size");
+  }
+  const ssize_t n = H5Fget_file_image(id_, nullptr, 0);
+  std::string bytes(static_cast<std::size_t>(user_block) + (n > 0 ? static_cast<std::size_t>(n) : 0), '\0');
+  if (n <= 0 || H5Fget_file_image(id_, bytes.data() + user_block, static_cast<std::size_t>(n)) != n)
+    throw std::runtime_error("HDF5: cannot take the image of a file in memory");
+  H5Fclose(id_);
+  id_ = -1;
+  return bytes;
+}
 
 hid_t create_group(hid_t loc, const char* name) {
   const hid_t g = H5Gcreate2(loc, name, H5P_DEFAULT, group_plist(), H5P_DEFAULT);

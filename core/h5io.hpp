@@ -36,6 +36,24 @@ template <> inline hid_t type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
 template <> inline hid_t type<std::uint64_t>() { return H5T_NATIVE_UINT64; }
 
 // Writing (errors are std::runtime_error: an output problem, not bad input).
+//
+// A file to write is built in memory (HDF5's core driver, no backing store)
+// and its bytes go to disk with checked system calls (write_file_atomic):
+// HDF5 itself never meets a full disk. It must not: HDF5 1.10 caches
+// metadata until the close, and after a close that failed it crashes in its
+// exit handler (found by tests/regression/test_write_failure_cli.cpp).
+class MemoryFile {
+ public:
+  explicit MemoryFile(hid_t fcpl = H5P_DEFAULT);
+  ~MemoryFile();
+  MemoryFile(const MemoryFile&) = delete;
+  MemoryFile& operator=(const MemoryFile&) = delete;
+  operator hid_t() const { return id_; }
+  std::string image();  // flushes and closes; the bytes of the file as on disk (a zeroed user block first)
+
+ private:
+  hid_t id_;
+};
 hid_t create_group(hid_t loc, const char* name);  // untimed: same state, same bytes
 template <class T> void put(hid_t loc, const char* name, const std::vector<T>& v, hsize_t cols = 1);
 void put_xy(hid_t loc, const char* name, const std::vector<Vec2>& v);

@@ -2,34 +2,51 @@
 
 #include "geometry/input_error.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 namespace sg {
 namespace fs = std::filesystem;
 
-void write_file_atomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-    out << content;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw std::runtime_error("write failed (disk full?): " + tmp);
+namespace {
+// All of `content` to fd (write(2) may take less than asked); false with
+// errno set on failure (ENOSPC: disk full, EFBIG: over a size limit).
+bool write_all(int fd, const std::string& content) {
+  for (std::size_t done = 0; done < content.size();) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (n == 0) errno = EIO;
+      return false;
     }
+    done += static_cast<std::size_t>(n);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
-  }
+  return true;
+}
+
+[[noreturn]] void write_failed(const std::string& what, const std::string& tmp, int err) {
+  std::remove(tmp.c_str());  // no half-written file, under any name
+  throw std::runtime_error(what + ": " + std::strerror(err));
+}
+}  // namespace
+
+void write_file_atomic(const std::string& path, const std::string& content, bool durable) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);  // less the umask, as fopen
+  if (fd < 0) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+  const bool written = write_all(fd, content) && (!durable || ::fsync(fd) == 0);
+  const int err = errno;
+  const bool closed = ::close(fd) == 0;  // NFS reports some failures only here
+  if (!written || !closed) write_failed("cannot write " + path, tmp, written ? errno : err);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) write_failed("cannot rename " + tmp + " to " + path, tmp, errno);
 }
 
 RunDirectory::RunDirectory(const std::string& dir, bool force) : dir_(dir) {

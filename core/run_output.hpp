@@ -23,7 +23,11 @@ class RunDirectory {
   std::string dir_;
 };
 
-void write_file_atomic(const std::string& path, const std::string& content);
+// Writes path.tmp and renames it onto path; a failed write (a full disk)
+// removes path.tmp, leaves an older file at path as it was, and throws
+// std::runtime_error naming path and the system's reason. durable: fsync
+// before the rename (a crash after it finds the whole file).
+void write_file_atomic(const std::string& path, const std::string& content, bool durable = false);
 
 // A command's OUT that is written in one piece: check_output_dir before any
 // work (absent, empty, or any directory with force; InputError otherwise),

@@ -150,10 +150,9 @@ void write_contacts(const World& w, hid_t file) {
 }  // namespace
 
 void write_snapshot(const World& w, const std::string& path) {
-  const std::string tmp = path + ".tmp";
+  std::string bytes;
   {
-    Id file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (file < 0) throw std::runtime_error("cannot create snapshot " + tmp);
+    h5::MemoryFile file;  // HDF5 never meets the disk (core/h5io.hpp)
     attr_str(file, "schema", "softgrain-snapshot");
     attr<std::int32_t>(file, "schema_version", snapshot_schema_version);
     attr_str(file, "softgrain_version", SOFTGRAIN_VERSION);
@@ -166,8 +165,10 @@ void write_snapshot(const World& w, const std::string& path) {
     write_soft(w, file);
     write_walls(w, file);
     write_contacts(w, file);
+    bytes = file.image();
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp);
+  // A full disk: no half-written file under any name, an older `path` kept.
+  write_file_atomic(path, bytes);
 }
 
 namespace {
