@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 
 namespace sg {
 namespace fs = std::filesystem;
@@ -58,10 +57,13 @@ RunDirectory::RunDirectory(const std::string& dir, bool force) : dir_(dir) {
   }
   fs::create_directories(dir + "/snapshots", ec);
   if (ec) throw InputError(dir, 0, "", "cannot create output directory: " + ec.message());
+  // The probe holds a few bytes: a full disk still takes an empty file.
   const std::string probe = dir + "/.write_probe";
-  std::ofstream p(probe);
-  if (!p) throw InputError(dir, 0, "", "output directory is not writable");
-  p.close();
+  try {
+    write_file_atomic(probe, "softgrain\n");
+  } catch (const std::runtime_error& e) {
+    throw InputError(dir, 0, "", std::string("output directory is not writable: ") + e.what());
+  }
   fs::remove(probe, ec);
 }
 

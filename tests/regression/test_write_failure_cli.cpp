@@ -112,8 +112,8 @@ CliResult run_cli_file_limit(const std::string& args, rlim_t bytes) {
 
 // The report of a failed write: exactly one line, an error: line naming the
 // system's reason, and no HDF5 error-stack dump.
-void expect_one_error_line(const CliResult& r, const std::string& names) {
-  EXPECT_EQ(r.code, 1) << r.out;
+void expect_one_error_line(const CliResult& r, const std::string& names, int code = 1) {
+  EXPECT_EQ(r.code, code) << r.out;
   int lines = 0, errors = 0;
   std::istringstream in(r.out);
   for (std::string l; std::getline(in, l);) {
@@ -142,6 +142,15 @@ std::string deposit(const std::string& name) {
   const CliResult r = run_cli("deposit " + config() + " -o " + dir + " -q --force");
   EXPECT_EQ(r.code, 4) << r.out;  // run.max_time before equilibrium
   return dir;
+}
+
+// A disk already full: found by the run directory's probe, before any step
+// (exit 2, as an unwritable directory), and nothing is left in it.
+TEST_F(WriteFailure, DepositOnAFullDiskStopsBeforeTheRun) {
+  const std::string dir = tmp("full");
+  const CliResult r = run_cli_file_limit("deposit " + config() + " -o " + dir + " -q", 0);
+  expect_one_error_line(r, "output directory is not writable", 2);
+  EXPECT_TRUE(tree(dir).empty());
 }
 
 TEST_F(WriteFailure, DepositReportsTheFirstSnapshotAndKeepsConfig) {
