@@ -1,6 +1,7 @@
 #include "core/checkpoint.hpp"
 
 #include "core/h5io.hpp"
+#include "core/signals.hpp"
 #include "core/run_output.hpp"
 #include "core/state_hash.hpp"
 
@@ -470,6 +471,21 @@ std::pair<std::string, ProtocolState> CheckpointStore::restore_latest(World& w, 
   }
   throw InputError(dir_, 0, "", rejected.empty() ? "no checkpoint to resume from"
                                                  : "no readable checkpoint (" + rejected.front() + ")");
+}
+
+std::string blow_up_stop_message(const std::string& diagnosis, const CheckpointStore& store) {
+  const std::vector<std::string> kept = store.files();
+  return diagnosis + "; timeseries.csv written" +
+         (kept.empty() ? std::string(", no checkpoint yet") : "; the last good checkpoint " + kept.front() + " is kept");
+}
+
+std::string interrupted_message(const World& w, const std::string& checkpoint, const std::string& resume_command) {
+  std::ostringstream o;
+  o.precision(6);
+  o << "interrupted" << (stop_signal() ? " by signal " + std::to_string(stop_signal()) : std::string())
+    << " at step " << w.step_count() << " (t = " << w.time() << " s); checkpoint " << checkpoint
+    << "; continue with: " << resume_command;
+  return o.str();
 }
 
 }  // namespace sg

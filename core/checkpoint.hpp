@@ -70,4 +70,12 @@ class CheckpointStore {
   std::string dir_;
 };
 
+// The one-line messages of a run stopped early, shared by the protocols:
+// after a blow-up, its diagnosis and the newest good checkpoint kept (or
+// that there is none yet); after a stop request (a signal, or a test's step
+// limit), where its checkpoint is and the command that continues the run.
+std::string blow_up_stop_message(const std::string& diagnosis, const CheckpointStore& store);
+std::string interrupted_message(const World& w, const std::string& checkpoint, const std::string& resume_command);
+
+
 }  // namespace sg

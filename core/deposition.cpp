@@ -510,21 +510,13 @@ BlowUpLimits blow_up_limits(const Session& s, double ke_scale, double g_start) {
 
 [[noreturn]] void stop_blow_up(const Session& s, const Progress& p, const Diagnosis& d) {
   s.dir.write("timeseries.csv", p.series);  // what led up to it
-  const std::vector<std::string> kept = s.store.files();
-  throw SimulationError(d.message + "; timeseries.csv written" +
-                        (kept.empty() ? std::string(", no checkpoint yet")
-                                      : "; the last good checkpoint " + kept.front() + " is kept"));
+  throw SimulationError(blow_up_stop_message(d.message, s.store));
 }
 
 [[noreturn]] void stop_interrupted(const Session& s, const Progress& p) {
   const std::string path = save_checkpoint(s, p);
   s.dir.write("timeseries.csv", p.series);
-  std::ostringstream o;
-  o.precision(6);
-  o << "interrupted" << (stop_signal() ? " by signal " + std::to_string(stop_signal()) : std::string())
-    << " at step " << s.w.step_count() << " (t = " << s.w.time() << " s); checkpoint " << path
-    << "; continue with: softgrain deposit --resume " << s.dir.path();
-  throw RunInterrupted(o.str());
+  throw RunInterrupted(interrupted_message(s.w, path, "softgrain deposit --resume " + s.dir.path()));
 }
 
 void write_summary(const Session& s, const DepositionResult& r, double released) {

@@ -436,22 +436,14 @@ std::string save_checkpoint(const Session& s, Progress p) {
 
 [[noreturn]] void stop_blow_up(const Session& s, const Progress& p, const Diagnosis& dg) {
   s.dir.write("timeseries.csv", p.series);  // what led up to it
-  const std::vector<std::string> kept = s.store.files();
-  throw SimulationError(dg.message + "; timeseries.csv written" +
-                        (kept.empty() ? std::string(", no checkpoint yet")
-                                      : "; the last good checkpoint " + kept.front() + " is kept"));
+  throw SimulationError(blow_up_stop_message(dg.message, s.store));
 }
 
 [[noreturn]] void stop_interrupted(const Session& s, const Progress& p) {
   const std::string path = save_checkpoint(s, p);
   s.dir.write("timeseries.csv", p.series);
   write_snapshot(s.w, s.dir.file("snapshots/t2.h5"));  // the state so far
-  std::ostringstream o;
-  o.precision(6);
-  o << "interrupted" << (stop_signal() ? " by signal " + std::to_string(stop_signal()) : std::string())
-    << " at step " << s.w.step_count() << " (t = " << s.w.time() << " s); checkpoint " << path
-    << "; continue with: softgrain oedometer --resume " << s.dir.path();
-  throw RunInterrupted(o.str());
+  throw RunInterrupted(interrupted_message(s.w, path, "softgrain oedometer --resume " + s.dir.path()));
 }
 
 // The row of this step; sets the stop reason when a criterion holds.
