@@ -29,17 +29,10 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-// 20 grains settled once per test process (each test has its own directory:
-// ctest runs the tests of this file side by side).
+// 20 grains, in a directory per test (ctest runs them side by side).
 std::string packing(const std::string& test) {
-  const std::string d = tmp(test + "_packing");
-  fs::remove_all(d);
-  const std::string cfg = sg::test::write_temp_file(
-      "softgrain_oedometer_resume", test + "_pack.toml",
-      "[run]\nmax_time = 1.5\n[box]\nwidth = 0.3\nheight = 0.4\n[grains]\ncount = 20\n"
-      "[equilibrium]\nkinetic_ratio = 1e-4\nunbalanced_ratio = 0.05\n");
-  const sg::test::CliResult r = sg::test::run_cli("deposit " + cfg + " -o " + d + " -q");
-  EXPECT_EQ(r.code, 0) << r.out;
+  const std::string d = sg::test::settled_packing("softgrain_oedometer_resume", test + "_packing");
+  EXPECT_TRUE(fs::exists(d + "/final.h5"));
   return d;
 }
 

@@ -32,17 +32,8 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-// 20 grains settled, in a directory of the test's own (ctest runs the two
-// tests of this file side by side: a shared packing directory would race).
 std::string packing(const std::string& test) {
-  const std::string d = tmp(test + "_packing");
-  fs::remove_all(d);
-  const std::string cfg = sg::test::write_temp_file(
-      "softgrain_oedometer_stop", test + "_pack.toml",
-      "[run]\nmax_time = 1.5\n[box]\nwidth = 0.3\nheight = 0.4\n[grains]\ncount = 20\n"
-      "[equilibrium]\nkinetic_ratio = 1e-4\nunbalanced_ratio = 0.05\n");
-  sg::test::run_cli("deposit " + cfg + " -o " + d + " -q");
-  return d;
+  return sg::test::settled_packing("softgrain_oedometer_stop", test + "_packing");
 }
 
 TEST(OedometerStop, BlowUpIsDiagnosedAndTheSeriesKept) {

@@ -39,4 +39,17 @@ inline std::string write_temp_file(const std::string& dir, const std::string& na
   return p;
 }
 
+// 20 grains settled by `softgrain deposit` into temp_file(dir, name) (the
+// oedometer tests' packing); each caller names its own directory, since
+// ctest runs tests side by side. Returns the run directory.
+inline std::string settled_packing(const std::string& dir, const std::string& name) {
+  const std::string d = temp_file(dir, name);
+  std::filesystem::remove_all(d);
+  const std::string cfg = write_temp_file(dir, name + ".toml",
+                                          "[run]\nmax_time = 1.5\n[box]\nwidth = 0.3\nheight = 0.4\n[grains]\ncount = 20\n"
+                                          "[equilibrium]\nkinetic_ratio = 1e-4\nunbalanced_ratio = 0.05\n");
+  run_cli("deposit " + cfg + " -o " + d + " -q");
+  return d;
+}
+
 }  // namespace sg::test
