@@ -274,6 +274,12 @@ class World {
   // world_soft.cpp
   void update_soft_contours();
   void soft_internal_forces();
+  struct SoftBatch {  // soft body indices k[0..lanes) of one shape
+    int k[mf::kernel_lanes] = {};
+    int lanes = 0;
+  };
+  std::vector<SoftBatch> soft_batches() const;
+  void soft_batch_forces(const SoftBatch& b);
   void integrate_soft(double& ke, double& pe, double& unbalanced, double& weight, double& vmax);
   void summarise_soft(int s);
   double branch_energy_of_state() const;

@@ -180,35 +180,36 @@ void World::account_contact_work() {
   energy_.friction += friction;
 }
 
-// Bodies are independent: threads take whole bodies, so every force and
-// energy is summed in the same order whatever the thread count (bit-for-bit
-// identical results). An inverted body is reported after the loop, the one
-// with the lowest index first (exceptions must not leave an OpenMP region).
+// Bodies are independent: threads take whole batches of bodies (groups of
+// mf::kernel_lanes bodies of one shape, whose forces the kernel computes in
+// one sweep over the shared tables; the rest of each shape one by one). A
+// body's forces and energy are the same bits in a batch or alone
+// (meshfree/soft_kernel.hpp), so every result is the same for any thread
+// count. An inverted body is reported after the loop, the one with the
+// lowest index first (exceptions must not leave an OpenMP region).
 void World::soft_internal_forces() {
   const int ns = static_cast<int>(soft_.size());
   soft_energy_.assign(ns, 0.0);
   branch_energy_.assign(ns, 0.0);
   std::vector<std::string> errors(ns);
-#pragma omp parallel for schedule(dynamic, 4)
-  for (int k = 0; k < ns; ++k) {
-    const int i = soft_.body[k];
-    const mf::SoftModel& m = *soft_shapes_[soft_.shape[k]].model;
-    const int n0 = soft_.node_start[k], n = m.nodes();
-    Vec2* f = &soft_.f[n0];
+  const std::vector<SoftBatch> batches = soft_batches();
+  const int nb = static_cast<int>(batches.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int t = 0; t < nb; ++t) {
+    const SoftBatch& b = batches[t];
     try {
-      if (soft_.maxwell_start[k + 1] > soft_.maxwell_start[k]) {
-        mf::MaxwellStep mx{&soft_.maxwell[soft_.maxwell_start[k]], dt_, &soft_.fb[n0], 0};
-        soft_energy_[k] = m.internal_forces(&soft_.p[n0], f, &mx);
-        branch_energy_[k] = mx.energy;
-      } else {
-        soft_energy_[k] = m.internal_forces(&soft_.p[n0], f);
-      }
-    } catch (const std::domain_error& e) {
-      errors[k] = "soft body " + std::to_string(i) + ", step " + std::to_string(step_) + ": " + e.what();
+      soft_batch_forces(b);
+    } catch (const mf::InvertedPoint& e) {
+      const int k = b.k[e.lane];
+      errors[k] = "soft body " + std::to_string(soft_.body[k]) + ", step " + std::to_string(step_) + ": " + e.what();
       continue;
     }
-    for (int j = 0; j < n; ++j) f[j] = -f[j];
-    m.spread_ring_forces(&node_f_[node_start_[i]], f);
+    for (int l = 0; l < b.lanes; ++l) {
+      const int k = b.k[l], i = soft_.body[k], n0 = soft_.node_start[k];
+      Vec2* f = &soft_.f[n0];
+      for (int j = 0; j < soft_.node_start[k + 1] - n0; ++j) f[j] = -f[j];
+      soft_model(i).spread_ring_forces(&node_f_[node_start_[i]], f);
+    }
   }
   double elastic = 0, branch = 0;
   for (int k = 0; k < ns; ++k) {
@@ -217,6 +218,55 @@ void World::soft_internal_forces() {
     branch += branch_energy_[k];
   }
   energy_.elastic = elastic + branch;  // the Maxwell springs store energy too
+}
+
+// Soft bodies in groups of mf::kernel_lanes of one shape, in index order;
+// what is left of each shape goes one by one.
+std::vector<World::SoftBatch> World::soft_batches() const {
+  std::vector<std::vector<int>> by_shape(soft_shapes_.size());
+  for (int k = 0; k < static_cast<int>(soft_.size()); ++k) by_shape[soft_.shape[k]].push_back(k);
+  std::vector<SoftBatch> out;
+  for (const std::vector<int>& ks : by_shape) {
+    std::size_t j = 0;
+    for (; j + mf::kernel_lanes <= ks.size(); j += mf::kernel_lanes) {
+      SoftBatch b;
+      b.lanes = mf::kernel_lanes;
+      for (int l = 0; l < b.lanes; ++l) b.k[l] = ks[j + l];
+      out.push_back(b);
+    }
+    for (; j < ks.size(); ++j) out.push_back(SoftBatch{{ks[j]}, 1});
+  }
+  return out;
+}
+
+// Internal forces of one batch into soft_.f, energies into soft_energy_ and
+// branch_energy_.
+void World::soft_batch_forces(const SoftBatch& b) {
+  constexpr int L = mf::kernel_lanes;
+  const mf::SoftModel& m = *soft_shapes_[soft_.shape[b.k[0]]].model;
+  const bool maxwell = soft_.maxwell_start[b.k[0] + 1] > soft_.maxwell_start[b.k[0]];
+  const Vec2* p[L];
+  Vec2* f[L];
+  mf::MaxwellStep mx[L];
+  mf::MaxwellStep* mxp[L] = {};
+  double e[L] = {};
+  for (int l = 0; l < b.lanes; ++l) {
+    const int k = b.k[l], n0 = soft_.node_start[k];
+    p[l] = &soft_.p[n0];
+    f[l] = &soft_.f[n0];
+    if (maxwell) {
+      mx[l] = mf::MaxwellStep{&soft_.maxwell[soft_.maxwell_start[k]], dt_, &soft_.fb[n0], 0};
+      mxp[l] = &mx[l];
+    }
+  }
+  if (b.lanes == L)
+    m.internal_forces_batch(p, f, e, mxp);
+  else
+    e[0] = m.internal_forces(p[0], f[0], mxp[0]);
+  for (int l = 0; l < b.lanes; ++l) {
+    soft_energy_[b.k[l]] = e[l];
+    if (maxwell) branch_energy_[b.k[l]] = mx[l].energy;
+  }
 }
 
 // Leapfrog for the nodes, with the mass-proportional damping of the

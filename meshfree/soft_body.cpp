@@ -111,128 +111,31 @@ void SoftModel::spread_ring_forces(const Vec2* F, Vec2* f) const {
     for (int k = ring_.start[b]; k < ring_.start[b + 1]; ++k) f[ring_.node[k]] += ring_.phi[k] * F[b];
 }
 
-// Three sweeps over the tables (see the header for the formulas):
-//  A: F, the shear stress w P_dev and cof F per point; w phi J to the nodes;
-//  B: Jbar = sum phi Jhat, the bulk pressure, w phi pi to the nodes;
-//  C: pbar = sum phi pihat, f_I += (w P_dev + w pbar cof F) grad0 phi_I.
-// The unprojected law adds its bulk part in A and skips B.
+KernelView SoftModel::kernel_view() const {
+  KernelView v;
+  v.nodes = nodes();
+  v.points = quadrature_points();
+  v.start = t_.start.data();
+  v.node = t_.node.data();
+  v.phi = t_.phi.data();
+  v.dx = k_dx_.data();
+  v.dy = k_dy_.data();
+  v.w = t_.w.data();
+  v.inv_volume = inv_volume_.data();
+  v.mu = law_.mu;
+  v.lambda = law_.lambda;
+  v.projected = s_.projected_volume;
+  v.maxwell = mat_.maxwell;
+  return v;
+}
+
 double SoftModel::internal_forces(const Vec2* p, Vec2* f, MaxwellStep* mx) const {
-  const int n = nodes();
-  const int nq = static_cast<int>(t_.w.size());
-  const Vec2 pm = mean(p, n);
-  thread_local std::vector<double> Pw, cof, nodal, pi, ux, uy, FQw;
-  if (!mat_.maxwell.on()) mx = nullptr;
-  // Equilibrium share of the mu-term (1: purely elastic, bit for bit as before).
-  const double eq = mx ? 1 - mat_.maxwell.ratio : 1.0;
-  if (mx) {
-    FQw.resize(4 * static_cast<std::size_t>(nq));
-    mx->energy = 0;
-  }
-  Pw.resize(4 * static_cast<std::size_t>(nq));
-  ux.resize(n);
-  uy.resize(n);
-  for (int i = 0; i < n; ++i) {  // shifted once per node, split for the gathers
-    ux[i] = p[i].x() - pm.x();
-    uy[i] = p[i].y() - pm.y();
-  }
-  cof.resize(4 * static_cast<std::size_t>(nq));
-  const int* start = t_.start.data();
-  const int* node = t_.node.data();
-  const double* phi = t_.phi.data();
-  const double* dx = k_dx_.data();
-  const double* dy = k_dy_.data();
-  const double mu = law_.mu, lambda = law_.lambda;
-  const bool projected = s_.projected_volume;
-  double energy = 0;
-  nodal.assign(n, 0.0);
-  for (int q = 0; q < nq; ++q) {
-    double F00 = 0, F01 = 0, F10 = 0, F11 = 0;
-    for (int k = start[q]; k < start[q + 1]; ++k) {
-      const double x = ux[node[k]], y = uy[node[k]];
-      F00 += x * dx[k];
-      F01 += x * dy[k];
-      F10 += y * dx[k];
-      F11 += y * dy[k];
-    }
-    const double J = F00 * F11 - F01 * F10;
-    if (!(J > 0))
-      throw std::domain_error("soft grain: det F = " + std::to_string(J) + " <= 0 at quadrature point " +
-                              std::to_string(q) + " (inverted material)");
-    const double lnJ = std::log(J), w = t_.w[q];
-    // cof F = J F^-T = [F11, -F10; -F01, F00]; F^-T = cof / J.
-    const double c00 = F11, c01 = -F10, c10 = -F01, c11 = F00;
-    double* P = &Pw[4 * static_cast<std::size_t>(q)];
-    const double a = mu / J;
-    P[0] = w * (mu * F00 - a * c00) * eq;
-    P[1] = w * (mu * F01 - a * c01) * eq;
-    P[2] = w * (mu * F10 - a * c10) * eq;
-    P[3] = w * (mu * F11 - a * c11) * eq;
-    energy += w * 0.5 * mu * (F00 * F00 + F01 * F01 + F10 * F10 + F11 * F11 - 2 - 2 * lnJ) * eq;
-    if (mx) {  // overstress Q (second Piola-Kirchhoff): first Piola part F Q
-      const double Cq[3] = {F00 * F00 + F10 * F10, F00 * F01 + F10 * F11, F01 * F01 + F11 * F11};
-      double* st = mx->state + maxwell_state_size * static_cast<std::size_t>(q);
-      maxwell_update(mat_.maxwell, mu, mx->dt, Cq, st);
-      double* B = &FQw[4 * static_cast<std::size_t>(q)];
-      B[0] = w * (F00 * st[0] + F01 * st[1]);
-      B[1] = w * (F00 * st[1] + F01 * st[2]);
-      B[2] = w * (F10 * st[0] + F11 * st[1]);
-      B[3] = w * (F10 * st[1] + F11 * st[2]);
-      for (int c = 0; c < 4; ++c) P[c] += B[c];
-      mx->energy += w * maxwell_energy(mat_.maxwell, mu, st);
-    }
-    double* C = &cof[4 * static_cast<std::size_t>(q)];
-    if (projected) {
-      C[0] = w * c00, C[1] = w * c01, C[2] = w * c10, C[3] = w * c11;
-      for (int k = start[q]; k < start[q + 1]; ++k) nodal[node[k]] += w * phi[k] * J;
-    } else {  // bulk part at the point: pressure lambda lnJ / J times cof
-      const double b = w * lambda * lnJ / J;
-      P[0] += b * c00, P[1] += b * c01, P[2] += b * c10, P[3] += b * c11;
-      C[0] = C[1] = C[2] = C[3] = 0;
-      energy += w * 0.5 * lambda * lnJ * lnJ;
-    }
-  }
-  pi.assign(n, 0.0);
-  if (projected) {
-    for (int i = 0; i < n; ++i) nodal[i] *= inv_volume_[i];
-    for (int q = 0; q < nq; ++q) {
-      double Jb = 0;
-      for (int k = start[q]; k < start[q + 1]; ++k) Jb += phi[k] * nodal[node[k]];
-      if (!(Jb > 0))
-        throw std::domain_error("soft grain: projected J = " + std::to_string(Jb) +
-                                " <= 0 at quadrature point " + std::to_string(q) + " (inverted material)");
-      const double lnJ = std::log(Jb), w = t_.w[q];
-      energy += w * 0.5 * lambda * lnJ * lnJ;
-      const double wpi = w * lambda * lnJ / Jb;
-      for (int k = start[q]; k < start[q + 1]; ++k) pi[node[k]] += wpi * phi[k];
-    }
-    for (int i = 0; i < n; ++i) pi[i] *= inv_volume_[i];
-  }
-  for (int i = 0; i < n; ++i) f[i] = Vec2(0, 0);
-  for (int q = 0; q < nq; ++q) {
-    double pb = 0;
-    if (projected)
-      for (int k = start[q]; k < start[q + 1]; ++k) pb += phi[k] * pi[node[k]];
-    const double* P = &Pw[4 * static_cast<std::size_t>(q)];
-    const double* C = &cof[4 * static_cast<std::size_t>(q)];
-    const double S00 = P[0] + pb * C[0], S01 = P[1] + pb * C[1], S10 = P[2] + pb * C[2], S11 = P[3] + pb * C[3];
-    for (int k = start[q]; k < start[q + 1]; ++k) {
-      Vec2& fi = f[node[k]];
-      fi.x() += S00 * dx[k] + S01 * dy[k];
-      fi.y() += S10 * dx[k] + S11 * dy[k];
-    }
-  }
-  if (mx) {  // the branch's share of the forces, for its work (World)
-    for (int i = 0; i < n; ++i) mx->branch_force[i] = Vec2(0, 0);
-    for (int q = 0; q < nq; ++q) {
-      const double* B = &FQw[4 * static_cast<std::size_t>(q)];
-      for (int k = start[q]; k < start[q + 1]; ++k) {
-        Vec2& fb = mx->branch_force[node[k]];
-        fb.x() += B[0] * dx[k] + B[1] * dy[k];
-        fb.y() += B[2] * dx[k] + B[3] * dy[k];
-      }
-    }
-  }
-  return energy;
+  return kernel_single(kernel_view(), p, f, mx);
+}
+
+void SoftModel::internal_forces_batch(const Vec2* const* p, Vec2* const* f, double* energy,
+                                      MaxwellStep* const* mx) const {
+  kernel_batch(kernel_view(), p, f, energy, mx);
 }
 
 // Passes 2-5 of the remedy: project J to the nodes and back to the points,

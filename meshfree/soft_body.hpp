@@ -29,6 +29,7 @@
 // `projected_volume = false` gives the plain (locking) energy for comparison.
 #include "meshfree/efg_forces.hpp"
 #include "meshfree/maxwell.hpp"
+#include "meshfree/soft_kernel.hpp"
 
 #include <vector>
 
@@ -109,6 +110,13 @@ class SoftModel {
   // equilibrium mu-term scaled by (1 - g1), plus the overstress F Q; the
   // returned energy is the equilibrium part (the branch's is mx->energy).
   double internal_forces(const geom::Vec2* p, geom::Vec2* f, MaxwellStep* mx) const;
+  // The same for kernel_lanes bodies of this shape at once (soft_kernel.hpp:
+  // each table entry is read once for all of them); p[l], f[l], mx[l] per
+  // lane (mx null, or non-null for every lane), energy[l] written. Bit-for-
+  // bit the single-body results. Throws InvertedPoint (a std::domain_error
+  // naming its lane) if any lane has an inverted point.
+  void internal_forces_batch(const geom::Vec2* const* p, geom::Vec2* const* f, double* energy,
+                             MaxwellStep* const* mx) const;
   int quadrature_points() const { return static_cast<int>(t_.w.size()); }
 
   // Cauchy stress [Pa] at every quadrature point (the bulk part is the
@@ -126,6 +134,7 @@ class SoftModel {
 
  private:
   double estimate_max_frequency() const;
+  KernelView kernel_view() const;
   double projected_pressure(const std::vector<double>& J, std::vector<double>& pbar) const;
 
   SoftMaterial mat_;

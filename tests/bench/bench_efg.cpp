@@ -10,31 +10,60 @@
 #include <omp.h>
 
 #include <chrono>
+#include <algorithm>
 #include <random>
 
 namespace sg::bench {
 namespace {
 using clk = std::chrono::steady_clock;
 
-Row kernel(const mf::SoftModel& m, int bodies, int threads, int calls) {
+using Bodies = std::vector<std::vector<geom::Vec2>>;
+
+// One pass over all bodies: one body per call, or kernel_lanes bodies of the
+// shape per call (the World's path); threads split the calls.
+double pass(const mf::SoftModel& m, const Bodies& p, Bodies& f, bool batched) {
+  const int bodies = static_cast<int>(p.size());
+  const auto t0 = clk::now();
+  if (!batched) {
+#pragma omp parallel for schedule(static)
+    for (int b = 0; b < bodies; ++b) m.internal_forces(p[b].data(), f[b].data());
+  } else {
+    constexpr int L = mf::kernel_lanes;
+#pragma omp parallel for schedule(static)
+    for (int b = 0; b < bodies / L; ++b) {
+      const geom::Vec2* pl[L];
+      geom::Vec2* fl[L];
+      double e[L];
+      for (int l = 0; l < L; ++l) pl[l] = p[L * b + l].data(), fl[l] = f[L * b + l].data();
+      m.internal_forces_batch(pl, fl, e, nullptr);
+    }
+  }
+  return std::chrono::duration<double>(clk::now() - t0).count();
+}
+
+// The fastest of `repeats` timings of `calls` passes: the machine is shared,
+// and the minimum is the run that other processes disturbed least.
+Row kernel(const mf::SoftModel& m, int bodies, int threads, int calls, bool batched, int repeats) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-2e-4, 2e-4);  // [m] a strained state
-  std::vector<std::vector<geom::Vec2>> p(bodies, m.reference()), f(bodies, std::vector<geom::Vec2>(m.nodes()));
+  Bodies p(bodies, m.reference()), f(bodies, std::vector<geom::Vec2>(m.nodes()));
   for (auto& b : p)
     for (geom::Vec2& x : b) x += geom::Vec2(u(rng), u(rng));
   omp_set_num_threads(threads);
-  const auto t0 = clk::now();
-  for (int c = 0; c < calls; ++c) {
-#pragma omp parallel for schedule(static)
-    for (int b = 0; b < bodies; ++b) m.internal_forces(p[b].data(), f[b].data());
+  double s = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    double t = 0;
+    for (int c = 0; c < calls; ++c) t += pass(m, p, f, batched);
+    s = std::min(s, t);
   }
-  const double s = std::chrono::duration<double>(clk::now() - t0).count();
   const double qp = static_cast<double>(m.tables().w.size()) * bodies * calls;
   const double nbr = static_cast<double>(m.tables().node.size()) / m.tables().w.size();
-  Row r{"efg_internal_forces_" + std::to_string(threads) + "t", bodies, calls, s, "", 1e9 * s / qp};
+  const std::string name = std::string("efg_internal_forces_") + (batched ? "batch_" : "") + std::to_string(threads) + "t";
+  Row r{name, bodies, calls, s, "", 1e9 * s / qp};
   r.note = std::to_string(m.nodes()) + " nodes, " + std::to_string(m.tables().w.size()) + " qp, " +
            std::to_string(nbr).substr(0, 4) + " neighbours/qp per disc; " +
-           std::to_string(static_cast<long long>(m.nodes() * bodies * calls / s)) + " node-steps/s";
+           std::to_string(static_cast<long long>(m.nodes() * bodies * calls / s)) + " node-steps/s; best of " +
+           std::to_string(repeats);
   return r;
 }
 }  // namespace
@@ -42,7 +71,11 @@ Row kernel(const mf::SoftModel& m, int bodies, int threads, int calls) {
 std::vector<Row> efg_kernel_rows() {
   // Seed-001 rubber disc, h = 2.5 mm, default quadrature and support.
   const mf::SoftModel m(geom::circle_polygon(0.02, 50), mf::SoftMaterial{}, mf::SoftSettings{0.0025});
-  return {kernel(m, 64, 1, 200), kernel(m, 64, 2, 200)};
+  // bodies: a multiple of kernel_lanes.
+  std::vector<Row> rows;
+  for (bool batched : {false, true})
+    for (int threads : {1, 2}) rows.push_back(kernel(m, 64, threads, 40, batched, 5));
+  return rows;
 }
 
 }  // namespace sg::bench

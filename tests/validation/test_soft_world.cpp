@@ -258,8 +258,9 @@ TEST(SoftWorld, ExplicitQuasiStaticSqueezeMatchesTheStaticSolver) {
 namespace sg {
 namespace {
 
-// Threads take whole soft bodies (world_soft.cpp): the same state, bit for
-// bit, with 1 and 2 threads.
+// Threads take whole batches of soft bodies (world_soft.cpp): the same
+// state, bit for bit, with 1 and 2 threads. 12 soft discs: one batch of
+// mf::kernel_lanes = 8 and four alone.
 TEST(SoftWorld, ThreadCountDoesNotChangeTheResult) {
   auto run = [](int threads) {
     omp_set_num_threads(threads);
@@ -268,7 +269,7 @@ TEST(SoftWorld, ThreadCountDoesNotChangeTheResult) {
     const int s = w.add_soft_shape("rubber", geom::circle_polygon(kRadius, 40), mf::SoftMaterial{},
                                    mf::SoftSettings{0.005});
     const int r = w.add_polygon_shape("sq", test::square(0.03));
-    for (int i = 0; i < 12; ++i) {
+    for (int i = 0; i < 24; ++i) {
       const Vec2 x(0.03 + 0.045 * (i % 4), 0.03 + 0.045 * (i / 4));
       if (i % 2) w.add_soft_body(s, 0, x, 0.1 * i);
       else w.add_body(r, 0, x, 0.2 * i);
