@@ -140,7 +140,8 @@ void expect_holds(const ServoAccuracy& a, double t_i, const std::string& what) {
 
 // The hold of the test above, quasi-static (the piston speed in the hold is
 // that of creep, I ~ 1e-5; loading before it at I ~ 5e-3). Measured: windowed
-// max 0.88%, longest excursion 7.9 ms (62 steps).
+// max 0.024%, longest excursion 0.13 ms (1 step) (the servo before issue 11's
+// fix: 0.88%, 7.9 ms).
 TEST(OedometerHold, WindowedStressWithinOnePercentOfTheTarget) {
   OedometerConfig c;
   c.velocity = 0.01;      // [m/s]
@@ -153,16 +154,14 @@ TEST(OedometerHold, WindowedStressWithinOnePercentOfTheTarget) {
   expect_holds(r.hold.accuracy, t_i, "oedometer hold");
 }
 
-// The side walls of the biaxial shear (I < 6e-4) by the same criterion.
-// NOT MET (disabled, docs/biaxial.md "Holding a stress"): when a force chain
-// buckles the sample contracts laterally faster than the servo brings the
-// walls in, and the side stress stays 5-40% low for 50-200 ms (2.5-10 t_i).
-// Measured (mu = 0 / 0.5): windowed max 0.21 / 0.13 at t_i (0.12 / 0.086 at
-// 4 t_i), steps outside 1% 48% / 34%, longest excursion 0.15 / 0.21 s. The
-// law with the dashpot's memory (branch issue-11v-law) cuts the steps outside
-// to 6.6% / 1.7% but not the windowed error (0.21 / 0.33: the walls are then
-// at the speed cap while the sample collapses).
-TEST(Biaxial, DISABLED_SideWallsHoldTheConfiningStressOverTheInertialTime) {
+// The side walls of the biaxial shear (I < 6e-4) by the same criterion. When
+// a force chain buckles the grains at a side wall move at up to 0.1 m/s; the
+// servo follows them (v_hold, servo.hpp) instead of chasing them with its
+// error. Measured (mu = 0 / 0.5, left / right): windowed max 0.33 / 0.44% and
+// 0.17 / 0.29%, steps outside 1% 0.2-0.3% / 0.1%, longest excursion 1.7-2.8 ms
+// (the earlier law: 21% / 13% windowed, 48% / 34% of the steps outside, 0.15 /
+// 0.21 s).
+TEST(Biaxial, SideWallsHoldTheConfiningStressOverTheInertialTime) {
   for (double mu : {0.0, 0.5}) {
     const BiaxialResult b = shear_at(mu, "softgrain_biaxial_window_mu" + std::to_string(mu));
     EXPECT_LT(b.max_inertial, 1e-3);
