@@ -26,25 +26,6 @@
 // where three or more edges are nearly equidistant, the formula can dip
 // below zero; the depth is then 0 (on the outline, not in contact), so a
 // blended value never moves a point to the other side.
-//
-// Only the edges within reach of the point (distance < reach) take part: in
-// the nearest edge, the second-nearest and the blend. A cell lists every
-// edge that can be within reach of a point of the cell, and often a few more;
-// those extra edges are filtered out, so the answer is a function of the
-// point and the outline alone, never of the grid (its cell size, or when it
-// was built). Dropping them changes a depth by less than
-// eps exp(-(reach - d_min)/eps), the size of the jump that the old
-// cell-dependent set made at every cell boundary.
-//
-// A moving outline (a soft grain's ring, in world axes) keeps its grid over
-// many steps: built with a margin, every edge listed in the cells within
-// reach + margin of its box, move() takes the new vertices and rebuilds only
-// when one has moved by more than the margin since the last build. Until
-// then each edge within reach of a point is still listed in the point's cell
-// (a point of the edge has moved by at most the largest vertex
-// displacement), so the answers are those of a grid built on the new outline,
-// bit for bit: a restart that rebuilds the grid at another step, or another
-// margin, gives the same run.
 #include "geometry/polygon.hpp"
 
 #include <cstdint>
@@ -66,15 +47,9 @@ class ShapeQuery {
   // outline: counter-clockwise, body frame. reach [m]: deepest penetration
   // and farthest outside distance that are still resolved. smooth [m]: eps.
   // classify_cells: mark the cells wholly outside the outline (a fast path
-  // for inside(); O(cells x edges) to build, worth it when the grid is
-  // reused). margin [m]: how far the vertices may move before move()
-  // rebuilds the grid (0: a fixed outline, or rebuilt at every move).
-  ShapeQuery(const geom::Contour& outline, double reach, double smooth = 0, bool classify_cells = true,
-             double margin = 0);
-  // The outline's vertices move to pts[0 .. n) (same count and order). True
-  // when the grid was rebuilt (a vertex moved more than the margin since the
-  // last build); either way the queries answer for the new outline.
-  bool move(const geom::Vec2* pts);
+  // for inside(); O(cells x edges) to build, worth it for rigid shapes built
+  // once, not for soft outlines rebuilt every step).
+  ShapeQuery(const geom::Contour& outline, double reach, double smooth = 0, bool classify_cells = true);
   // Signed depth of p (body frame); false if p is farther than reach from
   // the outline (then nothing is filled).
   bool signed_depth(const geom::Vec2& p, ShapeHit& hit) const;
@@ -82,7 +57,6 @@ class ShapeQuery {
   // outline answer at once (most nodes tested by the narrow phase are there).
   bool inside(const geom::Vec2& p, ShapeHit& hit) const;
   double reach() const { return reach_; }
-  int size() const { return static_cast<int>(v_.size()); }  // vertices (0: none yet)
 
  private:
   struct Nearest {  // the nearest edge of a point and its side
@@ -90,29 +64,17 @@ class ShapeQuery {
     double dmin = 0, second = 0, sigma = 1, t = 0;
     int edge = -1;
   };
-  // Edges of the point's cell within reach: filled by nearest(), summed by
-  // finish() (at most kMaxNear; more is left to finish's own loop).
-  static constexpr int kMaxNear = 48;
-  struct Near {        // no initialisers: an array of them is scratch on every query
-    geom::Vec2 r;        // [m] point minus its nearest point on the edge
-    double d2;           // [m^2] |r|^2
-  };
-  bool nearest(const geom::Vec2& p, std::size_t cell, Nearest& m, Near* near, int& count) const;
-  void finish(const geom::Vec2& p, std::size_t cell, const Nearest& m, const Near* near, int count,
-              ShapeHit& hit) const;
-  double blend_sum(const geom::Vec2& p, std::size_t cell, double dmin, geom::Vec2& wu) const;
-  geom::Vec2 edge_normal(int i) const;
-  geom::Vec2 vertex_normal(int i) const;
-  void build();
+  bool nearest(const geom::Vec2& p, std::size_t cell, Nearest& m) const;
+  void finish(const geom::Vec2& p, std::size_t cell, const Nearest& m, ShapeHit& hit) const;
 
   geom::Contour v_;                   // vertices
-  geom::Contour built_;               // vertices at the last build (moving outlines)
+  std::vector<geom::Vec2> edge_n_;    // outward unit normal of edge i -> i+1
+  std::vector<geom::Vec2> vert_n_;    // pseudo-normal at vertex i
   std::vector<std::int32_t> cell_start_, cell_edges_;
   std::vector<std::uint8_t> cell_outside_;  // 1: the cell holds no point of the polygon
-  std::vector<std::int32_t> fill_;    // scratch of build()
   geom::Vec2 lo_{0, 0};
-  double cell_ = 1, reach_ = 0, smooth_ = 0, margin_ = 0;
-  bool classify_ = true;
+  geom::Vec2 inner_lo_{0, 0}, inner_hi_{0, 0};  // the outline's own box
+  double cell_ = 1, reach_ = 0, smooth_ = 0;
   int nx_ = 0, ny_ = 0;
 };
 

@@ -182,9 +182,6 @@ struct WorldSettings {
   double node_spacing = 0.0025;    // [m] contact node spacing on outlines
   double reach_fraction = 0.25;    // [-] deepest resolved penetration / (2 area / perimeter)
   double smooth_fraction = 0.05;   // [-] smooth-minimum width / node spacing (shape_query.hpp)
-  double soft_query_margin = 0.1;  // [-] how far a soft ring may move before its query grid is
-                                   //     rebuilt, / its reach (shape_query.hpp); the results do
-                                   //     not depend on it, only the cost (0: every step)
   double mass_scaling = 1;         // [-] >= 1: inertia of soft-grain nodes multiplied (quasi-static
                                    //     runs; gravity still acts on the true mass)
   double soft_damping = 0;         // [1/s] mass-proportional damping of the soft grains'
@@ -235,15 +232,6 @@ class World {
   const StepStats& stats() const { return stats_; }
   const Profile& profile() const { return profile_; }
   Profile& profile() { return profile_; }
-  // Query grids of soft rings built so far (work counter, not state: a
-  // restart counts afresh).
-  long long soft_query_builds() const { return soft_query_builds_; }
-  // WorldSettings::soft_query_margin of a built world; the grids are built
-  // afresh at the next step. The run does not change (benchmarks compare costs).
-  void set_soft_query_margin(double fraction) {
-    settings_.soft_query_margin = fraction;
-    soft_.query.assign(soft_.size(), ShapeQuery());
-  }
   double dt() const { return dt_; }
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
@@ -331,7 +319,6 @@ class World {
   std::vector<double> ref_theta_;
   std::vector<Vec2> ref_wall_;
   double margin_ = 0;
-  long long soft_query_builds_ = 0;
   double wall_reach_ = 0;  // [m] deepest wall penetration detected
   double dt_ = 0, dt_bound_ = 0, time_ = 0;
   DtLimit dt_limit_;

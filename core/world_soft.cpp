@@ -89,17 +89,8 @@ void World::update_soft_contours() {
       hi = hi.cwiseMax(ring[b]);
     }
     boxes_[i] = {lo, hi};
-    // The ring's query grid is kept while no ring point has moved more than
-    // the margin (shape_query.hpp): the answers are the same as from a grid
-    // built now, so a restart (which builds it afresh) continues exactly.
-    ShapeQuery& q = soft_.query[k];
-    if (q.size() == node_count(i)) {
-      soft_query_builds_ += q.move(ring);
-    } else {
-      q = ShapeQuery(geom::Contour(ring, ring + node_count(i)), sh.reach,
-                     settings_.smooth_fraction * sh.model->spacing(), true, settings_.soft_query_margin * sh.reach);
-      ++soft_query_builds_;
-    }
+    soft_.query[k] = ShapeQuery(geom::Contour(ring, ring + node_count(i)), sh.reach,
+                                settings_.smooth_fraction * sh.model->spacing(), false);
   }
 }
 

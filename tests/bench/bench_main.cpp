@@ -7,15 +7,12 @@
 //    Then the node-to-segment narrow phase on its final packing: ns per
 //    candidate pair (the packing at rest, every candidate pair tested).
 // 3. The EFG internal-force kernel of soft grains, 1 and 2 threads.
-// 3b. Steps of a mixed soft-rigid packing (200 grains, 30% soft): the soft
-//    rings' query grids rebuilt every step against kept (bench_mixed.hpp).
 // 4. Pore pixelization of a 2000-grain snapshot, and the scipy/scikit-image
 //    peer on the same mask (bench_pores.hpp); --snapshot PATH to use another.
-//   --only NAME runs one group: angular, disks, efg, mixed, pores; pores_study runs
+//   --only NAME runs one group: angular, disks, efg, pores; pores_study runs
 //   the resolution study of docs/pores.md (only when asked).
 // Numbers are measurements of this machine: compare ratios, not seconds.
 #include "bench_efg.hpp"
-#include "bench_mixed.hpp"
 #include "bench_pores.hpp"
 #include "core/deposition.hpp"
 #include "core/oedometer.hpp"
@@ -131,8 +128,6 @@ int main(int argc, char** argv) {
   }
   if (only.empty() || only == "efg")
     for (const Row& r : sg::bench::efg_kernel_rows()) rows.push_back(r);
-  if (only.empty() || only == "mixed")
-    for (const Row& r : sg::bench::mixed_step_rows(2000)) rows.push_back(r);
   if (only.empty() || only == "pores") {
     const std::string snap = snapshot.empty() ? deposited(SOFTGRAIN_SOURCE_DIR "/tests/bench/pores_2000.toml",
                                                           "/tmp/softgrain_bench_pores_2000")

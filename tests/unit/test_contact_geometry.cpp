@@ -105,63 +105,6 @@ TEST(ShapeQuery, DepthGradientMatchesFiniteDifferences) {
   }
 }
 
-// A soft grain's ring keeps its query grid while its points move less than
-// the margin (shape_query.hpp): every answer must then be the one of a grid
-// built on the moved ring, bit for bit, whatever its margin or cell size, or
-// a restart (which builds the grid afresh) would not continue exactly.
-void expect_same_answers(const ShapeQuery& a, const ShapeQuery& b, int& blended) {
-  std::mt19937_64 rng(17);
-  auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
-  for (int k = 0; k < 20000; ++k) {
-    // Half over the whole grid, half within 3 mm of the ring (radius 2 cm).
-    const double ang = 2 * M_PI * u(), r = k % 2 ? 0.045 * u() : 0.017 + 0.006 * u();
-    const Vec2 p = k % 2 ? Vec2(0.09 * u() - 0.045, 0.09 * u() - 0.045) : Vec2(r * std::cos(ang), r * std::sin(ang));
-    ShapeHit ha, hb;
-    const bool sa = a.signed_depth(p, ha), sb = b.signed_depth(p, hb);
-    ASSERT_EQ(sa, sb) << p.transpose();
-    if (sa) {
-      ASSERT_EQ(ha.depth, hb.depth) << p.transpose();
-      ASSERT_EQ(ha.normal, hb.normal) << p.transpose();
-      ASSERT_EQ(ha.grad, hb.grad) << p.transpose();
-      ASSERT_EQ(ha.edge, hb.edge);
-      ASSERT_EQ(ha.t, hb.t);
-      blended += ha.grad != 1.0;
-    }
-    ShapeHit ia, ib;
-    const bool ina = a.inside(p, ia), inb = b.inside(p, ib);
-    ASSERT_EQ(ina, inb) << p.transpose();
-    if (ina) {
-      ASSERT_EQ(ia.depth, ib.depth);
-      ASSERT_EQ(ia.normal, ib.normal);
-      ASSERT_EQ(ia.grad, ib.grad);
-    }
-  }
-}
-
-TEST(ShapeQuery, AMovedOutlineAnswersAsAGridBuiltOnItBitForBit) {
-  const double reach = 0.01, eps = 2.5e-4, margin = 0.0025;  // [m] a seed-001 rubber disc's
-  auto ring = [](double wobble, Vec2 shift) {
-    geom::Contour c;
-    for (int i = 0; i < 26; ++i) {
-      const double a = 2 * M_PI * i / 26, r = 0.02 * (1 + wobble * std::sin(3 * a));
-      c.emplace_back(shift.x() + r * std::cos(a), shift.y() + r * std::sin(a));
-    }
-    return c;
-  };
-  ShapeQuery q(ring(0, {0, 0}), reach, eps, true, margin);
-  // Deformed and shifted by at most 1.6 mm < margin: the grid is kept.
-  const geom::Contour near = ring(0.02, {0.001, -0.0008});
-  EXPECT_FALSE(q.move(near.data()));
-  int blended = 0;
-  expect_same_answers(q, ShapeQuery(near, reach, eps, false, 0), blended);
-  expect_same_answers(q, ShapeQuery(near, reach, eps, true, 4 * margin), blended);
-  EXPECT_GT(blended, 1000);  // the smooth minimum was exercised
-  // Farther than the margin: rebuilt, and still the same answers.
-  const geom::Contour far = ring(0.05, {0.004, 0.001});
-  EXPECT_TRUE(q.move(far.data()));
-  expect_same_answers(q, ShapeQuery(far, reach, eps, false, 0), blended);
-}
-
 TEST(BroadPhase, FindsExactlyTheOverlappingPairs) {
   std::mt19937_64 rng(11);
   auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
