@@ -9,8 +9,9 @@
 
 #include <omp.h>
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
+#include <ctime>
 #include <random>
 
 namespace sg::bench {
@@ -19,10 +20,20 @@ using clk = std::chrono::steady_clock;
 
 using Bodies = std::vector<std::vector<geom::Vec2>>;
 
-// One pass over all bodies: one body per call, or kernel_lanes bodies of the
-// shape per call (the World's path); threads split the calls.
-double pass(const mf::SoftModel& m, const Bodies& p, Bodies& f, bool batched) {
+// One body per call, or kernel_lanes bodies of the shape per call (the
+// World's path); threads split the calls.
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// One pass over all bodies: wall seconds returned, this thread's CPU seconds
+// added to cpu (with one thread: the time the kernel really ran, without the
+// time other processes held the core).
+double pass(const mf::SoftModel& m, const Bodies& p, Bodies& f, bool batched, double& cpu) {
   const int bodies = static_cast<int>(p.size());
+  const double c0 = thread_cpu_seconds();
   const auto t0 = clk::now();
   if (!batched) {
 #pragma omp parallel for schedule(static)
@@ -38,7 +49,9 @@ double pass(const mf::SoftModel& m, const Bodies& p, Bodies& f, bool batched) {
       m.internal_forces_batch(pl, fl, e, nullptr);
     }
   }
-  return std::chrono::duration<double>(clk::now() - t0).count();
+  const double wall = std::chrono::duration<double>(clk::now() - t0).count();
+  cpu += thread_cpu_seconds() - c0;
+  return wall;
 }
 
 // The fastest of `repeats` timings of `calls` passes: the machine is shared,
@@ -50,11 +63,12 @@ Row kernel(const mf::SoftModel& m, int bodies, int threads, int calls, bool batc
   for (auto& b : p)
     for (geom::Vec2& x : b) x += geom::Vec2(u(rng), u(rng));
   omp_set_num_threads(threads);
-  double s = 1e300;
+  double s = 1e300, cpu_best = 1e300;
   for (int r = 0; r < repeats; ++r) {
-    double t = 0;
-    for (int c = 0; c < calls; ++c) t += pass(m, p, f, batched);
+    double t = 0, cpu = 0;
+    for (int c = 0; c < calls; ++c) t += pass(m, p, f, batched, cpu);
     s = std::min(s, t);
+    cpu_best = std::min(cpu_best, cpu);
   }
   const double qp = static_cast<double>(m.tables().w.size()) * bodies * calls;
   const double nbr = static_cast<double>(m.tables().node.size()) / m.tables().w.size();
@@ -64,6 +78,8 @@ Row kernel(const mf::SoftModel& m, int bodies, int threads, int calls, bool batc
            std::to_string(nbr).substr(0, 4) + " neighbours/qp per disc; " +
            std::to_string(static_cast<long long>(m.nodes() * bodies * calls / s)) + " node-steps/s; best of " +
            std::to_string(repeats);
+  if (threads == 1)
+    r.note += "; thread CPU time " + std::to_string(1e9 * cpu_best / qp).substr(0, 5) + " ns/qp";
   return r;
 }
 }  // namespace
