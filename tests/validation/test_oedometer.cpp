@@ -1,5 +1,5 @@
 // Oedometer on a small deposited packing: the curve, K0, the compaction
-// index, penetration, and the quasi-static check (halving the piston speed).
+// index, penetration, and (on a 200-grain packing) the quasi-static check.
 #include "core/oedometer.hpp"
 
 #include <gtest/gtest.h>
@@ -37,11 +37,15 @@ OedometerResult compress(double velocity, const std::string& name) {
   return run_oedometer(c, packing(), {(fs::temp_directory_path() / name).string(), true, false});
 }
 
-// e at a given sigma_v [Pa] on the loading path, with sigma_v smoothed by a
-// running mean over +-10 records (0.5% strain): 60 grains under a piston
-// give a force that jumps as contacts rearrange.
-double e_at(const std::vector<OedometerRecord>& r, double sigma) {
-  const int n = static_cast<int>(r.size()), half = 10;
+// e at a given sigma_v [Pa] on the loading path: the first record where
+// sigma_v, smoothed by a running mean over +-half records, reaches sigma
+// (linear interpolation between records); NaN if it never does. A packing
+// of tens to hundreds of grains gives a piston force that jumps as contacts
+// under the piston make and break; e (box) is a function of the piston
+// height only, so the mean over a few records is the stress the sample
+// carries at that height.
+double e_at(const std::vector<OedometerRecord>& r, double sigma, int half = 10) {
+  const int n = static_cast<int>(r.size());
   std::vector<double> s(n);
   for (int k = 0; k < n; ++k) {
     double sum = 0;
@@ -83,29 +87,76 @@ TEST(Oedometer, CompactionCurveOfAnAngularPacking) {
   EXPECT_LT(r.energy_residual, 0.02);
 }
 
-// NOT met yet (issue 4): on this 60-grain packing, 5 and 2.5 cm/s give void
-// ratios up to 13% apart at the same (smoothed) stress between 1.5 and
-// 13.5 kPa, and the inertial number is 3e-2 at 1% of the final stress, 3e-3
-// at the end (15 kPa): the run is not quasi-static at these low stresses
-// and sample sizes. Kept with its real bounds until it holds (larger
-// sample, higher stresses or slower piston; see the issue-4 note).
-TEST(Oedometer, DISABLED_HalvingThePistonSpeedKeepsTheCurve) {
-  const OedometerResult fast = compress(0.05, "softgrain_oedometer_fast");
-  const OedometerResult slow = compress(0.025, "softgrain_oedometer_slow");
-  const double top = std::min(fast.records.back().sigma_v, slow.records.back().sigma_v);
-  double worst = 0;
+// The quasi-static check of issue 4 (docs/oedometer.md "Quasi-static check"):
+// halving the piston speed changes the e-sigma_v curve by < 2% in e, with the
+// inertial number I = (v / H) d sqrt(rho / sigma_v) below 1e-3 over the
+// compared range.
+//
+// Why 5 and 2.5 cm/s differ by 13% on the 60-grain packing above: its curve
+// is a staircase of stiff stretches (within about 1% of each other at every
+// speed) cut by a few avalanches, arches that give way and drop e by 3-10% at
+// once; at equal stress one run has had an avalanche that the other has not
+// had yet, or at all. The first avalanche starts at 2.26, 1.44, 1.04, 0.83 kPa
+// at 5, 2.5, 1.25, 0.625 cm/s: the trigger overshoots its static value by
+// 33 kPa s/m x v (inertia: the arch takes time to give way while the piston
+// goes on loading). Not the dashpots (damping ratio 0.2: 2.26 and 1.40 kPa),
+// not the first contact (a 0.1 mm longer approach: < 0.1% in e). Later
+// avalanches are not a smooth function of the speed: at 1.25 cm/s a 5%
+// slower piston takes another branch (12.7% apart). So the check needs a
+// sample whose avalanches are smaller than 2% of e, and I < 1e-3 where it
+// compares.
+//
+// 200 grains in a 0.8 m wide box (20 d, about 11 layers, H = 0.44 m; denser
+// than the 60-grain packing, e = 0.42 against 0.45, from its own weight;
+// avalanches of about 1% of e above 4 kPa), deposited here, pressed at 1.25
+// and 0.625 cm/s; e compared at equal smoothed sigma_v from 4 to 13.5 kPa,
+// where I <= 9.7e-4 at 1.25 cm/s. Measured here: 1.86% (an avalanche near
+// 10 kPa at 1.25 cm/s only); the same speeds from the default 2 mm gap: 0.7%;
+// 5 against 2.5 cm/s: 1.2%, 2.5 against 1.25: 2.1%, 2.5 against 2.375: 1.6%.
+// So the margin is that of one sample near its reproducibility floor, not of
+// a resolved rate effect (docs/oedometer.md). About 4 min of CPU.
+TEST(Oedometer, HalvingThePistonSpeedKeepsTheCurve) {
+  const fs::path dir = fs::temp_directory_path() / "softgrain_oedometer_quasi_static";
+  DepositionConfig p;
+  p.count = 200;
+  p.box_width = 0.8;
+  p.box_height = 1.0;
+  p.max_time = 3;
+  run_deposition(p, {(dir / "packing").string(), true, false});
+  auto press = [&](double velocity, const std::string& name) {
+    OedometerConfig c;
+    c.velocity = velocity;
+    c.gap = 2e-4;                          // [m] the approach carries nothing: start just above the grains
+    c.max_strain = 0.2;
+    c.max_stress = 15e3;                   // [Pa]
+    c.output_interval = 2.5e-5 / velocity;  // [s]: a record every 25 um of piston travel at every speed
+    c.checkpoint_interval = 0;
+    c.permeability_px_per_d50 = 0;         // not needed here
+    return run_oedometer(c, (dir / "packing").string(), {(dir / name).string(), true, false});
+  };
+  const double v = 0.0125;  // [m/s]
+  const OedometerResult fast = press(v, "fast"), slow = press(v / 2, "slow");
+  const double lo = 4e3, hi = 13.5e3;  // [Pa] compared range
+  double worst = 0, at = 0;
   int compared = 0;
-  for (double s = top / 10; s <= top * 0.9; s *= 1.15) {  // the loaded part of the curve
+  for (double s = lo; s <= hi; s *= 1.02) {
     const double ef = e_at(fast.records, s), es = e_at(slow.records, s);
     if (std::isnan(ef) || std::isnan(es)) continue;
-    worst = std::max(worst, std::abs(ef - es) / es);
+    if (std::abs(ef - es) / es > worst) worst = std::abs(ef - es) / es, at = s;
     ++compared;
   }
-  std::cout << "quasi-static: worst |de|/e = " << worst << " over " << compared << " stresses up to " << top
-            << " Pa; I_max " << fast.max_inertial << " (5 cm/s), " << slow.max_inertial << " (2.5 cm/s)\n";
-  EXPECT_GE(compared, 5);
+  // I of the faster run over the compared range: at most its value at the
+  // lowest stress and the end's (smallest) height. The records' own I uses the
+  // raw sigma_v, which dips as contacts break.
+  const double I_lo = v / fast.records.back().height * p.diameter * std::sqrt(p.density / lo);
+  std::cout << "quasi-static: worst |de|/e = " << worst << " at " << at << " Pa over " << compared
+            << " stresses in [" << lo << ", " << hi << "] Pa; I at " << lo << " Pa <= " << I_lo << " (" << v
+            << " m/s), summary I_max " << fast.max_inertial << " and " << slow.max_inertial << "; e "
+            << fast.records.front().void_ratio << " -> " << fast.records.back().void_ratio << " and "
+            << slow.records.back().void_ratio << "\n";
+  EXPECT_GE(compared, 50);
   EXPECT_LT(worst, 0.02);
-  EXPECT_LT(fast.records.back().inertial, 1e-3);  // at the end of the fit range
+  EXPECT_LT(I_lo, 1e-3);
 }
 
 TEST(Oedometer, CompactionIndexOfAStraightLine) {
