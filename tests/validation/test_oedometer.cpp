@@ -112,7 +112,8 @@ TEST(Oedometer, CompactionCurveOfAnAngularPacking) {
 // and 0.625 cm/s; e compared at equal smoothed sigma_v from 4 to 13.5 kPa,
 // where I <= 9.7e-4 at 1.25 cm/s. Measured here: 1.86% (an avalanche near
 // 10 kPa at 1.25 cm/s only); the same speeds from the default 2 mm gap: 0.7%;
-// 5 against 2.5 cm/s: 1.2%, 2.5 against 1.25: 2.1%, 2.5 against 2.375: 1.6%.
+// 5 against 2.5 cm/s: 1.2%, 2.5 against 1.25: 2.1%, 0.625 against 0.3125:
+// 2.2%, 2.5 against 2.375: 1.6%.
 // So the margin is that of one sample near its reproducibility floor, not of
 // a resolved rate effect (docs/oedometer.md). About 4 min of CPU.
 TEST(Oedometer, HalvingThePistonSpeedKeepsTheCurve) {
