@@ -280,6 +280,8 @@ class World {
   };
   std::vector<SoftBatch> soft_batches() const;
   void soft_batch_forces(const SoftBatch& b);
+  std::vector<SoftBatch> soft_batches_;  // soft_batches() for soft_batch_bodies_ soft bodies
+  std::size_t soft_batch_bodies_ = static_cast<std::size_t>(-1);
   void integrate_soft(double& ke, double& pe, double& unbalanced, double& weight, double& vmax);
   void summarise_soft(int s);
   double branch_energy_of_state() const;

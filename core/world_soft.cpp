@@ -192,7 +192,12 @@ void World::soft_internal_forces() {
   soft_energy_.assign(ns, 0.0);
   branch_energy_.assign(ns, 0.0);
   std::vector<std::string> errors(ns);
-  const std::vector<SoftBatch> batches = soft_batches();
+  // The grouping depends only on which soft bodies there are: built once.
+  if (soft_batch_bodies_ != soft_.size()) {
+    soft_batches_ = soft_batches();
+    soft_batch_bodies_ = soft_.size();
+  }
+  const std::vector<SoftBatch>& batches = soft_batches_;
   const int nb = static_cast<int>(batches.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (int t = 0; t < nb; ++t) {
