@@ -13,7 +13,14 @@
 namespace {
 namespace fs = std::filesystem;
 
-std::string tmp(const std::string& name) { return sg::test::temp_file("softgrain_biaxial_cli", name); }
+// Every test works in a directory of its own: ctest runs the tests of this
+// file side by side, and a shared packing would be removed and rewritten under
+// a running test.
+std::string own_dir() {
+  return "softgrain_biaxial_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name());
+}
+
+std::string tmp(const std::string& name) { return sg::test::temp_file(own_dir(), name); }
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
@@ -22,13 +29,13 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-// 30 disks of 8 sizes settled once.
+// 30 disks of 8 sizes settled once per test process.
 const std::string& packing() {
   static const std::string dir = [] {
     const std::string d = tmp("packing");
     fs::remove_all(d);
     const std::string cfg = sg::test::write_temp_file(
-        "softgrain_biaxial_cli", "pack.toml",
+        own_dir(), "pack.toml",
         "[run]\nmax_time = 1.5\n[box]\nwidth = 0.3\nheight = 0.5\n[grains]\ncount = 30\ndisk_fraction = 1\n"
         "disk_size_ratio = 1.5\n[equilibrium]\nkinetic_ratio = 1e-4\nunbalanced_ratio = 0.05\n");
     sg::test::run_cli("deposit " + cfg + " -o " + d + " -q");
@@ -40,7 +47,7 @@ const std::string& packing() {
 TEST(BiaxialCli, ShortRunWritesTheRunDirectory) {
   ASSERT_TRUE(fs::exists(packing() + "/final.h5"));
   const std::string cfg = sg::test::write_temp_file(
-      "softgrain_biaxial_cli", "bx.toml",
+      own_dir(), "bx.toml",
       "[consolidation]\nconfining = 10e3\n[shear]\nstrain_rate = 0.05\nmax_strain = 0.02\nsteady_from = 0.01\n"
       "[servo]\nmax_speed = 0.02\n[contact]\nwall_friction = 0\n");
   const std::string out = tmp("run");
@@ -63,18 +70,18 @@ TEST(BiaxialCli, ShortRunWritesTheRunDirectory) {
 }
 
 TEST(BiaxialCli, BadInputIsOneErrorLine) {
-  const std::string bad = sg::test::write_temp_file("softgrain_biaxial_cli", "bad.toml",
+  const std::string bad = sg::test::write_temp_file(own_dir(), "bad.toml",
                                                     "[shear]\nmax_strain = 0.2\nsteady_from = 0.3\n");
   const sg::test::CliResult r = sg::test::run_cli("biaxial " + bad + " --packing " + packing() + " -o " + tmp("bad"));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_EQ(r.out.rfind("error: " + bad + ":3: shear.steady_from: ", 0), 0u) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   EXPECT_FALSE(fs::exists(tmp("bad") + "/summary.json"));
-  const std::string typo = sg::test::write_temp_file("softgrain_biaxial_cli", "typo.toml", "[servo]\ngain = 2\n");
+  const std::string typo = sg::test::write_temp_file(own_dir(), "typo.toml", "[servo]\ngain = 2\n");
   const sg::test::CliResult t = sg::test::run_cli("biaxial " + typo + " --packing " + packing() + " -o " + tmp("typo"));
   EXPECT_EQ(t.code, 2) << t.out;
   EXPECT_NE(t.out.find("servo.gain"), std::string::npos) << t.out;
-  const std::string hold = sg::test::write_temp_file("softgrain_biaxial_cli", "hold.toml",
+  const std::string hold = sg::test::write_temp_file(own_dir(), "hold.toml",
                                                      "[stop]\nmax_stress = 1e4\n[hold]\nstress = 2e4\n");
   const sg::test::CliResult h = sg::test::run_cli("oedometer " + hold + " --packing " + packing() + " -o " + tmp("hold"));
   EXPECT_EQ(h.code, 2) << h.out;

@@ -13,10 +13,12 @@ namespace {
 namespace fs = std::filesystem;
 
 // 60 angular grains (seed-001 shapes and contact) settled in a 0.4 m box;
-// deposited once for all tests of this file.
+// deposited once per test process, in a directory of the test's own (ctest
+// runs the tests of this file side by side).
 const std::string& packing() {
   static const std::string dir = [] {
-    const std::string d = (fs::temp_directory_path() / "softgrain_oedometer_packing").string();
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    const std::string d = (fs::temp_directory_path() / ("softgrain_oedometer_packing_" + test)).string();
     DepositionConfig c;
     c.count = 60;
     c.box_width = 0.4;
