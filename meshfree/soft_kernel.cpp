@@ -5,7 +5,8 @@
 //  C: pbar = sum phi pihat, f_I += (w P_dev + w pbar cof F) grad0 phi_I.
 // The unprojected law adds its bulk part in A and skips B. Every nodal and
 // per-point scratch value is stored lane-interleaved, [i][lane], so a table
-// entry is read once for all W lanes (see soft_kernel.hpp).
+// entry is read once for all W lanes (see soft_kernel.hpp); the x and y
+// values of a node are one block, [i][x lanes, y lanes].
 // The lane packs are passed by value only between inlined functions of this
 // file, so the compiler's note that their ABI differs with and without AVX
 // concerns no call.
@@ -17,7 +18,7 @@
 #include "meshfree/soft_body.hpp"
 
 #include <algorithm>
-#include <cstring>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -43,24 +44,27 @@ constexpr double j_max = 1e100;
 // for both, so a lane performs exactly the scalar operations.
 template <int W>
 struct VectorOf;
+// U is T at the alignment of a double: the scratch arrays hold lane packs
+// at any multiple of 8 bytes. Loads and stores go through U, a vector of
+// doubles, and not through memcpy: a memcpy store may alias anything, which
+// made the compiler reload every scratch and table pointer after each store.
 template <>
 struct VectorOf<4> {
   typedef double T __attribute__((vector_size(4 * sizeof(double))));
+  typedef double U __attribute__((vector_size(4 * sizeof(double)), aligned(8)));
 };
 template <>
 struct VectorOf<8> {
   typedef double T __attribute__((vector_size(8 * sizeof(double))));
+  typedef double U __attribute__((vector_size(8 * sizeof(double)), aligned(8)));
 };
 
 template <int W>
 struct Pack {
   using T = typename VectorOf<W>::T;
-  static T load(const double* p) {
-    T v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  }
-  static void store(double* p, T v) { std::memcpy(p, &v, sizeof v); }
+  using U = typename VectorOf<W>::U;
+  static T load(const double* p) { return *reinterpret_cast<const U*>(p); }
+  static void store(double* p, T v) { *reinterpret_cast<U*>(p) = v; }
   static double get(T v, int l) { return v[l]; }
   static void set(T& v, int l, double x) { v[l] = x; }
 };
@@ -93,9 +97,15 @@ struct Scratch {
   double *ux, *uy, *nodal, *pi, *fx, *fy, *Pw, *cof, *FQw;
   void size(int n, int nq, int W, bool branch) {
     const std::size_t nW = static_cast<std::size_t>(n) * W, qW = static_cast<std::size_t>(nq) * W;
-    buf.resize(6 * nW + (branch ? 12 : 8) * qW);
-    ux = buf.data(), uy = ux + nW, nodal = uy + nW, pi = nodal + nW, fx = pi + nW, fy = fx + nW;
-    Pw = fy + nW, cof = Pw + 4 * qW, FQw = cof + 4 * qW;
+    // The arrays start on a 64-byte line and hold whole packs of W doubles,
+    // so no 8-lane pack (64 bytes) straddles two cache lines.
+    buf.resize(6 * nW + (branch ? 12 : 8) * qW + 8);
+    const std::uintptr_t a = reinterpret_cast<std::uintptr_t>(buf.data());
+    ux = buf.data() + ((64 - a % 64) % 64) / sizeof(double);
+    // x and y of a node side by side ([i][x lanes, y lanes]): the two packs
+    // a support entry reads or writes are one 2W-double block.
+    uy = ux + W, nodal = ux + 2 * nW, pi = nodal + nW, fx = pi + nW, fy = fx + W;
+    Pw = fx + 2 * nW, cof = Pw + 4 * qW, FQw = cof + 4 * qW;
   }
 };
 
@@ -107,8 +117,8 @@ template <int W>
     for (int i = 0; i < n; ++i) m += p[l][i];
     m /= n;
     for (int i = 0; i < n; ++i) {
-      s.ux[i * W + l] = p[l][i].x() - m.x();
-      s.uy[i * W + l] = p[l][i].y() - m.y();
+      s.ux[i * 2 * W + l] = p[l][i].x() - m.x();
+      s.uy[i * 2 * W + l] = p[l][i].y() - m.y();
     }
   }
 }
@@ -138,10 +148,16 @@ template <int W>
                                                  Scratch& s, typename Pack<W>::T& E) {
   using K = Pack<W>;
   using T = typename K::T;
+  const int* __restrict node = v.node;
+  const double* __restrict dx = v.dx;
+  const double* __restrict dy = v.dy;
+  const double* __restrict ux = s.ux;
+  const double* __restrict uy = s.uy;
+  const int k0 = v.start[q], k1 = v.start[q + 1];
   T F00{}, F01{}, F10{}, F11{};
-  for (int k = v.start[q]; k < v.start[q + 1]; ++k) {
-    const double a = v.dx[k], b = v.dy[k];
-    const T x = K::load(&s.ux[v.node[k] * W]), y = K::load(&s.uy[v.node[k] * W]);
+  for (int k = k0; k < k1; ++k) {
+    const double a = dx[k], b = dy[k];
+    const T x = K::load(&ux[node[k] * 2 * W]), y = K::load(&uy[node[k] * 2 * W]);
     F00 += x * a;
     F01 += x * b;
     F10 += y * a;
@@ -169,9 +185,11 @@ template <int W>
   if (v.projected) {
     K::store(C + 0 * W, w * c00), K::store(C + 1 * W, w * c01);
     K::store(C + 2 * W, w * c10), K::store(C + 3 * W, w * c11);
-    for (int k = v.start[q]; k < v.start[q + 1]; ++k) {
-      const double wphi = w * v.phi[k];
-      double* nd = &s.nodal[v.node[k] * W];
+    const double* __restrict phi = v.phi;
+    double* __restrict nodal = s.nodal;
+    for (int k = k0; k < k1; ++k) {
+      const double wphi = w * phi[k];
+      double* nd = &nodal[node[k] * W];
       K::store(nd, K::load(nd) + wphi * J);
     }
   } else {  // bulk part at the point: pressure lambda lnJ / J times cof
@@ -192,22 +210,30 @@ template <int W>
   using K = Pack<W>;
   using T = typename K::T;
   const int n = v.nodes, nq = v.points;
-  for (int i = 0; i < n; ++i) K::store(&s.nodal[i * W], K::load(&s.nodal[i * W]) * v.inv_volume[i]);
-  std::fill(s.pi, s.pi + static_cast<std::size_t>(n) * W, 0.0);
+  const int* __restrict start = v.start;
+  const int* __restrict node = v.node;
+  const double* __restrict phi = v.phi;
+  const double* __restrict inv_volume = v.inv_volume;
+  double* __restrict nodal = s.nodal;
+  double* __restrict pi = s.pi;
+  const double lambda = v.lambda;
+  for (int i = 0; i < n; ++i) K::store(&nodal[i * W], K::load(&nodal[i * W]) * inv_volume[i]);
+  std::fill(pi, pi + static_cast<std::size_t>(n) * W, 0.0);
   for (int q = 0; q < nq; ++q) {
+    const int k0 = start[q], k1 = start[q + 1];
     T Jb{};
-    for (int k = v.start[q]; k < v.start[q + 1]; ++k) Jb += v.phi[k] * K::load(&s.nodal[v.node[k] * W]);
+    for (int k = k0; k < k1; ++k) Jb += phi[k] * K::load(&nodal[node[k] * W]);
     check_lanes<W>("projected J", Jb, q);
     const double w = v.w[q];
     const T lnJ = log_lanes<W>(Jb);
-    E += w * 0.5 * v.lambda * lnJ * lnJ;
-    const T wpi = w * v.lambda * lnJ / Jb;
-    for (int k = v.start[q]; k < v.start[q + 1]; ++k) {
-      double* pp = &s.pi[v.node[k] * W];
-      K::store(pp, K::load(pp) + wpi * v.phi[k]);
+    E += w * 0.5 * lambda * lnJ * lnJ;
+    const T wpi = w * lambda * lnJ / Jb;
+    for (int k = k0; k < k1; ++k) {
+      double* pp = &pi[node[k] * W];
+      K::store(pp, K::load(pp) + wpi * phi[k]);
     }
   }
-  for (int i = 0; i < n; ++i) K::store(&s.pi[i * W], K::load(&s.pi[i * W]) * v.inv_volume[i]);
+  for (int i = 0; i < n; ++i) K::store(&pi[i * W], K::load(&pi[i * W]) * inv_volume[i]);
 }
 
 // Sweep C: nodal forces of the stresses S = P (+ pbar cof) per point.
@@ -216,22 +242,31 @@ template <int W>
   using K = Pack<W>;
   using T = typename K::T;
   const int n = v.nodes, nq = v.points;
-  std::fill(s.fx, s.fx + static_cast<std::size_t>(n) * W, 0.0);
-  std::fill(s.fy, s.fy + static_cast<std::size_t>(n) * W, 0.0);
+  const int* __restrict start = v.start;
+  const int* __restrict node = v.node;
+  const double* __restrict phi = v.phi;
+  const double* __restrict dx = v.dx;
+  const double* __restrict dy = v.dy;
+  const double* __restrict pi = s.pi;
+  const double* __restrict cof = s.cof;
+  double* __restrict fx = s.fx;
+  double* __restrict fy = s.fy;
+  std::fill(fx, fx + static_cast<std::size_t>(n) * 2 * W, 0.0);  // fx and fy
   for (int q = 0; q < nq; ++q) {
+    const int k0 = start[q], k1 = start[q + 1];
     T pb{};
     if (pressure)
-      for (int k = v.start[q]; k < v.start[q + 1]; ++k) pb += v.phi[k] * K::load(&s.pi[v.node[k] * W]);
+      for (int k = k0; k < k1; ++k) pb += phi[k] * K::load(&pi[node[k] * W]);
     const double* P = &Pw[4 * W * static_cast<std::size_t>(q)];
-    const double* C = &s.cof[4 * W * static_cast<std::size_t>(q)];
+    const double* C = &cof[4 * W * static_cast<std::size_t>(q)];
     const T S00 = K::load(P + 0 * W) + pb * K::load(C + 0 * W);
     const T S01 = K::load(P + 1 * W) + pb * K::load(C + 1 * W);
     const T S10 = K::load(P + 2 * W) + pb * K::load(C + 2 * W);
     const T S11 = K::load(P + 3 * W) + pb * K::load(C + 3 * W);
-    for (int k = v.start[q]; k < v.start[q + 1]; ++k) {
-      const double a = v.dx[k], b = v.dy[k];
-      double* gx = &s.fx[v.node[k] * W];
-      double* gy = &s.fy[v.node[k] * W];
+    for (int k = k0; k < k1; ++k) {
+      const double a = dx[k], b = dy[k];
+      double* gx = &fx[node[k] * 2 * W];
+      double* gy = &fy[node[k] * 2 * W];
       K::store(gx, K::load(gx) + (S00 * a + S01 * b));
       K::store(gy, K::load(gy) + (S10 * a + S11 * b));
     }
@@ -241,7 +276,7 @@ template <int W>
 template <int W>
 [[gnu::always_inline]] inline void store_forces(int n, const Scratch& s, Vec2* const* f) {
   for (int l = 0; l < W; ++l)
-    for (int i = 0; i < n; ++i) f[l][i] = Vec2(s.fx[i * W + l], s.fy[i * W + l]);
+    for (int i = 0; i < n; ++i) f[l][i] = Vec2(s.fx[i * 2 * W + l], s.fy[i * 2 * W + l]);
 }
 
 template <int W>
