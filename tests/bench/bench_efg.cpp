@@ -55,7 +55,10 @@ double pass(const mf::SoftModel& m, const Bodies& p, Bodies& f, bool batched, do
 }
 
 // The fastest of `repeats` timings of `calls` passes: the machine is shared,
-// and the minimum is the run that other processes disturbed least.
+// and the minimum is the run that other processes disturbed least (the
+// median is reported beside it). The batched rows take 25 repeats, about
+// 1 s: other tenants of the host slow a core for seconds at a time, and a
+// shorter row is either all disturbed or not at all.
 Row kernel(const mf::SoftModel& m, int bodies, int threads, int calls, bool batched, int repeats) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-2e-4, 2e-4);  // [m] a strained state
@@ -63,13 +66,16 @@ Row kernel(const mf::SoftModel& m, int bodies, int threads, int calls, bool batc
   for (auto& b : p)
     for (geom::Vec2& x : b) x += geom::Vec2(u(rng), u(rng));
   omp_set_num_threads(threads);
-  double s = 1e300, cpu_best = 1e300;
+  double cpu_best = 1e300;
+  std::vector<double> times;
   for (int r = 0; r < repeats; ++r) {
     double t = 0, cpu = 0;
     for (int c = 0; c < calls; ++c) t += pass(m, p, f, batched, cpu);
-    s = std::min(s, t);
+    times.push_back(t);
     cpu_best = std::min(cpu_best, cpu);
   }
+  std::sort(times.begin(), times.end());
+  const double s = times.front(), median = times[times.size() / 2];
   const double qp = static_cast<double>(m.tables().w.size()) * bodies * calls;
   const double nbr = static_cast<double>(m.tables().node.size()) / m.tables().w.size();
   const std::string name = std::string("efg_internal_forces_") + (batched ? "batch_" : "") + std::to_string(threads) + "t";
@@ -77,7 +83,7 @@ Row kernel(const mf::SoftModel& m, int bodies, int threads, int calls, bool batc
   r.note = std::to_string(m.nodes()) + " nodes, " + std::to_string(m.tables().w.size()) + " qp, " +
            std::to_string(nbr).substr(0, 4) + " neighbours/qp per disc; " +
            std::to_string(static_cast<long long>(m.nodes() * bodies * calls / s)) + " node-steps/s; best of " +
-           std::to_string(repeats);
+           std::to_string(repeats) + ", median " + std::to_string(1e9 * median / qp).substr(0, 5) + " ns/qp";
   if (threads == 1)
     r.note += "; thread CPU time " + std::to_string(1e9 * cpu_best / qp).substr(0, 5) + " ns/qp";
   return r;
@@ -90,7 +96,7 @@ std::vector<Row> efg_kernel_rows() {
   // bodies: a multiple of kernel_lanes.
   std::vector<Row> rows;
   for (bool batched : {false, true})
-    for (int threads : {1, 2}) rows.push_back(kernel(m, 64, threads, 40, batched, 5));
+    for (int threads : {1, 2}) rows.push_back(kernel(m, 64, threads, 40, batched, batched ? 25 : 5));
   return rows;
 }
 
