@@ -3,6 +3,7 @@
 #include "core/blowup.hpp"
 #include "core/checkpoint.hpp"
 #include "core/config.hpp"
+#include "core/grains_config.hpp"
 #include "core/micromechanics.hpp"
 #include "core/run_output.hpp"
 #include "core/signals.hpp"
@@ -77,50 +78,11 @@ DepositionConfig read_deposition_config(ConfigFile& file) {
     c.box_height = t.number("height", c.box_height, Range::positive);
     t.finish();
   }
-  {
+  if (file.doc()["grains"].is_array()) {
+    read_grain_classes(root, c, fs::path(path).parent_path());
+  } else {
     ConfigTable t = root.table("grains");
-    // The cap keeps a typo (or a hostile file) from asking for terabytes.
-    const std::int64_t count = t.integer("count", c.count, 1);
-    if (count > 1'000'000) t.fail("count", "must be <= 1000000, got " + std::to_string(count));
-    c.count = static_cast<int>(count);
-    const fs::path base = fs::path(path).parent_path();
-    for (const std::string& s : t.strings("shapes", {})) {
-      const fs::path p = fs::path(s).is_absolute() ? fs::path(s) : base / s;
-      if (!fs::exists(p)) t.fail("shapes", "shape file not found: " + p.string());
-      c.shapes.push_back(p.string());
-    }
-    c.diameter = t.number("diameter", c.diameter, Range::positive);
-    c.disk_fraction = t.number("disk_fraction", c.disk_fraction, Range::fraction);
-    c.disk_size_ratio = t.number("disk_size_ratio", c.disk_size_ratio, Range::positive);
-    if (c.disk_size_ratio < 1 || c.disk_size_ratio > 4) t.fail("disk_size_ratio", "must be in [1, 4]");
-    c.spacing = t.number("spacing", c.spacing, Range::positive);
-    c.density = t.number("density", c.density, Range::positive);
-    c.soft_fraction = t.number("soft_fraction", c.soft_fraction, Range::fraction);
-    if (c.disk_fraction + c.soft_fraction > 1)
-      t.fail("soft_fraction", "disk_fraction + soft_fraction must be <= 1");
-    c.rigid_shape = t.string("rigid_shape", c.rigid_shape);
-    if (c.rigid_shape != "polygon" && c.rigid_shape != "disk")
-      t.fail("rigid_shape", "must be \"polygon\" or \"disk\", got \"" + c.rigid_shape + "\"");
-    c.diameter_spread = t.number("diameter_spread", c.diameter_spread, Range::non_negative);
-    if (c.diameter_spread >= 0.5) t.fail("diameter_spread", "must be < 0.5 (the smallest grain is d (1 - spread))");
-    if (c.diameter_spread > 0 && c.disk_size_ratio > 1)
-      t.fail("diameter_spread", "give either diameter_spread (all grains) or disk_size_ratio (disks only), not both");
-    ConfigTable s = t.table("soft");
-    c.soft.E = s.number("E", c.soft.E, Range::positive);
-    c.soft.nu = s.number("nu", c.soft.nu);
-    if (!(c.soft.nu > -1 && c.soft.nu < 0.5)) s.fail("nu", "must be in (-1, 0.5) (0.5 is incompressible)");
-    c.soft.density = s.number("density", c.soft.density, Range::positive);
-    c.soft.maxwell.ratio = s.number("maxwell_ratio", c.soft.maxwell.ratio, Range::fraction);
-    if (c.soft.maxwell.ratio >= 1) s.fail("maxwell_ratio", "must be < 1 (the long-term shear modulus (1 - g1) mu must stay > 0)");
-    c.soft.maxwell.time = s.number("maxwell_time", c.soft.maxwell.time, Range::positive);
-    c.soft_node_spacing = s.number("node_spacing", c.soft_node_spacing, Range::positive);
-    if (c.soft_node_spacing > 0.25 * c.diameter)
-      s.fail("node_spacing", "must be <= diameter / 4 (" + std::to_string(0.25 * c.diameter) +
-                                 " m) so the grain has enough nodes");
-    c.soft_damping = s.number("damping", c.soft_damping, Range::non_negative);
-    c.mass_scaling = s.number("mass_scaling", c.mass_scaling, Range::positive);
-    if (c.mass_scaling < 1) s.fail("mass_scaling", "must be >= 1");
-    s.finish();
+    read_grains_table(t, c, fs::path(path).parent_path());
     t.finish();
   }
   {
