@@ -126,6 +126,8 @@ void World::initialise() {
   boxes_.resize(n);
   cos_.resize(n);
   sin_.resize(n);
+  nodes_stale_.assign(n, 0);
+  disk_nodes_needed_.assign(n, 1);  // until the first candidate list says otherwise
   double rmin = INFINITY;
   // A wall catches nodes up to one grain size behind it.
   wall_reach_ = 0;
@@ -232,6 +234,7 @@ void World::restore(WorldHistory h) {
   energy_ = h.energy;
   pairs_ = std::move(h.pairs);
   for (PairState& p : pairs_) p.points.clear();
+  mark_disk_nodes_needed();
   ref_x_ = std::move(h.ref_x);
   ref_theta_ = std::move(h.ref_theta);
   ref_box_ = std::move(h.ref_box);
@@ -254,24 +257,32 @@ void World::update_contours() {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     if (soft_of_[i] >= 0) continue;
     const RigidShape& s = shapes_[bodies_.shape[i]];
-    const double c = std::cos(bodies_.theta[i]), sn = std::sin(bodies_.theta[i]);
-    cos_[i] = c;
-    sin_[i] = sn;
-    const Vec2 x = bodies_.x[i];
-    Vec2* out = &node_world_[node_start_[i]];
-    Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
-    for (const Vec2& p : s.contour.nodes) {
-      *out = Vec2(c * p.x() - sn * p.y() + x.x(), sn * p.x() + c * p.y() + x.y());
-      lo = lo.cwiseMin(*out);
-      hi = hi.cwiseMax(*out);
-      ++out;
-    }
     if (s.disk_radius > 0) {
-      lo = x.array() - s.disk_radius;
-      hi = x.array() + s.disk_radius;
+      boxes_[i] = {bodies_.x[i].array() - s.disk_radius, bodies_.x[i].array() + s.disk_radius};
+      if (disk_nodes_needed_[i]) place_nodes(static_cast<int>(i));
+      else nodes_stale_[i] = 1;
+      continue;
     }
-    boxes_[i] = {lo, hi};
+    boxes_[i] = place_nodes(static_cast<int>(i));
   }
+}
+
+Aabb World::place_nodes(int i) const {
+  const RigidShape& s = shapes_[bodies_.shape[i]];
+  const double c = std::cos(bodies_.theta[i]), sn = std::sin(bodies_.theta[i]);
+  cos_[i] = c;
+  sin_[i] = sn;
+  const Vec2 x = bodies_.x[i];
+  Vec2* out = &node_world_[node_start_[i]];
+  Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+  for (const Vec2& p : s.contour.nodes) {
+    *out = Vec2(c * p.x() - sn * p.y() + x.x(), sn * p.x() + c * p.y() + x.y());
+    lo = lo.cwiseMin(*out);
+    hi = hi.cwiseMax(*out);
+    ++out;
+  }
+  nodes_stale_[i] = 0;
+  return {lo, hi};
 }
 
 // --- 2. broad_phase: candidate pairs, rebuilt when something moved far ------
@@ -311,11 +322,26 @@ void World::rebuild_candidates() {
     if (it != order.end() && pairs_[*it].id == p.id) p.springs = std::move(pairs_[*it].springs);
   }
   pairs_ = std::move(next);
+  mark_disk_nodes_needed();
   ref_x_ = bodies_.x;
   ref_theta_ = bodies_.theta;
   ref_box_ = boxes_;
   ref_wall_.clear();
   for (const Wall& w : walls_) ref_wall_.push_back(w.a);
+}
+
+// Disks whose nodes the narrow phase reads: those with a polygon or soft
+// candidate partner (placed now if this step's update skipped them). Called
+// whenever the candidate list changes (a rebuild, a restore).
+void World::mark_disk_nodes_needed() {
+  std::fill(disk_nodes_needed_.begin(), disk_nodes_needed_.end(), 0);
+  for (const PairState& p : pairs_) {
+    if (p.id.b < 0) continue;
+    if (is_disk(p.id.a) && !is_disk(p.id.b)) disk_nodes_needed_[p.id.a] = 1;
+    if (is_disk(p.id.b) && !is_disk(p.id.a)) disk_nodes_needed_[p.id.b] = 1;
+  }
+  for (std::size_t i = 0; i < bodies_.size(); ++i)
+    if (disk_nodes_needed_[i] && nodes_stale_[i]) place_nodes(static_cast<int>(i));
 }
 
 void World::broad_phase() {
@@ -391,7 +417,8 @@ void World::contact_forces() {
     bodies_.f[i] = Vec2(0, 0);
     bodies_.torque[i] = 0;
   }
-  std::fill(node_f_.begin(), node_f_.end(), Vec2(0, 0));
+  for (std::size_t i = 0; i < bodies_.size(); ++i)  // only soft rings carry node forces
+    if (soft_of_[i] >= 0) std::fill(node_f_.begin() + node_start_[i], node_f_.begin() + node_start_[i + 1], Vec2(0, 0));
   for (Wall& w : walls_) w.force = Vec2(0, 0);
   for (BodyLoad& l : loads_) {
     bodies_.f[l.body] += l.force;

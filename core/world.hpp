@@ -241,8 +241,12 @@ class World {
   // soft() and walls() hold the saved state (refreshes derived velocities).
   WorldHistory history() const;
   void restore(WorldHistory h);
-  // World positions of body i's contour nodes (valid after a step).
-  const Vec2* nodes(int i) const { return &node_world_[node_start_[i]]; }
+  // World positions of body i's contour nodes (valid after a step; a disk's
+  // are placed here when the step did not need them).
+  const Vec2* nodes(int i) const {
+    if (nodes_stale_[i]) place_nodes(i);
+    return &node_world_[node_start_[i]];
+  }
   int node_count(int i) const { return node_start_[i + 1] - node_start_[i]; }
   Aabb box(int i) const { return boxes_[i]; }
   // Outline of body i in world coordinates (vertices only).
@@ -260,6 +264,10 @@ class World {
 
  private:
   void update_contours();
+  // Rigid body i's contour nodes (and cos/sin) from its pose; returns their box.
+  Aabb place_nodes(int i) const;
+  void mark_disk_nodes_needed();
+  bool is_disk(int i) const { return soft_of_[i] < 0 && shapes_[bodies_.shape[i]].disk_radius > 0; }
   void broad_phase();
   void narrow_phase();
   void contact_forces();
@@ -305,7 +313,12 @@ class World {
   std::vector<BodyLoad> loads_;
   // Contours and boxes, refreshed by update_contours.
   std::vector<int> node_start_{0};
-  std::vector<Vec2> node_world_;
+  // A disk's nodes are placed only while a candidate partner is a polygon or
+  // a soft grain (disk-disk and disk-wall contacts are analytic); otherwise
+  // they are marked stale and placed when nodes() is asked (outputs).
+  mutable std::vector<Vec2> node_world_;
+  mutable std::vector<std::uint8_t> nodes_stale_;
+  std::vector<std::uint8_t> disk_nodes_needed_;
   std::vector<Vec2> node_v_, node_f_;  // soft rings: point velocities and contact forces
   std::vector<int> soft_of_;           // body -> soft index or -1
   std::vector<SoftShape> soft_shapes_;
@@ -315,7 +328,7 @@ class World {
   std::vector<double> branch_energy_;  // [J/m] stored in its Maxwell branch, this step
   double branch_prev_ = 0;             // [J/m] all branches, last step (their dissipation)
   std::vector<Aabb> boxes_;
-  std::vector<double> cos_, sin_;
+  mutable std::vector<double> cos_, sin_;
   // Broad-phase reference poses.
   std::vector<Vec2> ref_x_;
   std::vector<double> ref_theta_;
