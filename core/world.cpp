@@ -478,7 +478,8 @@ void World::internal_forces() {
 void World::integrate() {
   StageTimer t(profile_, Stage::integrate);
   const Vec2 g = settings_.gravity;
-  double ke = 0, pe = 0, unbalanced = 0, weight = 0, vmax = 0;
+  const double g_norm = g.norm();
+  double ke = 0, pe = 0, unbalanced = 0, weight = 0, v2max = 0;
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     if (soft_of_[i] >= 0) continue;  // integrate_soft
     const double m = bodies_.mass[i], I = bodies_.inertia[i];
@@ -488,13 +489,14 @@ void World::integrate() {
     ke += 0.5 * (m * bodies_.v[i].dot(v_new) + I * bodies_.omega[i] * w_new);
     pe -= m * g.dot(bodies_.x[i]);
     unbalanced += f.norm();
-    weight += m * g.norm();
+    weight += m * g_norm;
     bodies_.v[i] = v_new;
     bodies_.omega[i] = w_new;
     bodies_.x[i] += dt_ * v_new;
     bodies_.theta[i] += dt_ * w_new;
-    vmax = std::max(vmax, v_new.norm());
+    v2max = std::max(v2max, v_new.squaredNorm());  // one square root for all (sqrt is monotone)
   }
+  double vmax = std::sqrt(v2max);
   integrate_soft(ke, pe, unbalanced, weight, vmax);
   energy_.kinetic = ke;
   energy_.gravity = pe;

@@ -97,10 +97,21 @@ Row lammps_2000(int steps) {
   const std::string in = std::string(SOFTGRAIN_SOURCE_DIR) + "/tests/bench/peer/lammps_disk_deposition_2d.in";
   if (std::system("command -v lmp > /dev/null 2>&1") != 0) return {"lammps_2000_disks", 2000, 0, 0, "lmp not installed"};
   const std::string cmd = "sed 's/^run 50000/run " + std::to_string(steps) + "/' " + in +
-                          " > /tmp/sg_lmp.in && lmp -in /tmp/sg_lmp.in -log none > /dev/null 2>&1";
+                          " > /tmp/sg_lmp.in && lmp -in /tmp/sg_lmp.in -log /tmp/sg_lmp.log > /dev/null 2>&1";
   const auto t0 = clk::now();
   const int rc = std::system(cmd.c_str());
-  return {"lammps_2000_disks", 2000, steps, seconds_since(t0), rc ? "lmp failed" : "whole lmp process"};
+  const double whole = seconds_since(t0);
+  if (rc) return {"lammps_2000_disks", 2000, steps, whole, "lmp failed"};
+  // The peer's own "Loop time of T on 1 procs": the stepping alone, as
+  // deposition_2000_disks times only its steps (no set-up, no output).
+  std::ifstream log("/tmp/sg_lmp.log");
+  double loop = 0;
+  for (std::string line; std::getline(log, line);)
+    if (line.rfind("Loop time of ", 0) == 0) loop = std::atof(line.c_str() + 13);
+  if (loop <= 0) return {"lammps_2000_disks", 2000, steps, whole, "whole lmp process (no loop time in its log)"};
+  char note[96];
+  std::snprintf(note, sizeof note, "lmp loop time (whole process %.3f s)", whole);
+  return {"lammps_2000_disks", 2000, steps, loop, note};
 }
 }  // namespace
 
