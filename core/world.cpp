@@ -387,6 +387,8 @@ void World::narrow_phase() {
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     PairState& p = pairs_[k];
     p.points.clear();
+    // Most candidates are apart: test the boxes before assembling geometry.
+    if (p.id.b >= 0 && !boxes_[p.id.a].overlaps(boxes_[p.id.b])) continue;
     const BodyGeom a = geom_of(p.id.a);
     if (p.id.b >= 0) {
       collide_bodies(a, geom_of(p.id.b), ns, p.points);
