@@ -480,22 +480,35 @@ void World::internal_forces() {
 void World::integrate() {
   StageTimer t(profile_, Stage::integrate);
   const Vec2 g = settings_.gravity;
-  const double g_norm = g.norm();
+  const double g_norm = g.norm(), dt = dt_;
+  // Locals, not members: a store through a double* may alias a double
+  // member (dt_) and the sums, which are passed on by reference below, so the
+  // compiler would reload and re-store them for every body.
+  const int* __restrict soft_of = soft_of_.data();
+  const double* __restrict mass = bodies_.mass.data();
+  const double* __restrict inertia = bodies_.inertia.data();
+  const double* __restrict torque = bodies_.torque.data();
+  const Vec2* __restrict force = bodies_.f.data();
+  Vec2* __restrict x = bodies_.x.data();
+  Vec2* __restrict v = bodies_.v.data();
+  double* __restrict theta = bodies_.theta.data();
+  double* __restrict omega = bodies_.omega.data();
   double ke = 0, pe = 0, unbalanced = 0, weight = 0, v2max = 0;
-  for (std::size_t i = 0; i < bodies_.size(); ++i) {
-    if (soft_of_[i] >= 0) continue;  // integrate_soft
-    const double m = bodies_.mass[i], I = bodies_.inertia[i];
-    const Vec2 f = bodies_.f[i] + m * g;
-    const Vec2 v_new = bodies_.v[i] + dt_ * f / m;
-    const double w_new = bodies_.omega[i] + dt_ * bodies_.torque[i] / I;
-    ke += 0.5 * (m * bodies_.v[i].dot(v_new) + I * bodies_.omega[i] * w_new);
-    pe -= m * g.dot(bodies_.x[i]);
+  const std::size_t n = bodies_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (soft_of[i] >= 0) continue;  // integrate_soft
+    const double m = mass[i], I = inertia[i];
+    const Vec2 f = force[i] + m * g;
+    const Vec2 v_new = v[i] + dt * f / m;
+    const double w_new = omega[i] + dt * torque[i] / I;
+    ke += 0.5 * (m * v[i].dot(v_new) + I * omega[i] * w_new);
+    pe -= m * g.dot(x[i]);
     unbalanced += f.norm();
     weight += m * g_norm;
-    bodies_.v[i] = v_new;
-    bodies_.omega[i] = w_new;
-    bodies_.x[i] += dt_ * v_new;
-    bodies_.theta[i] += dt_ * w_new;
+    v[i] = v_new;
+    omega[i] = w_new;
+    x[i] += dt * v_new;
+    theta[i] += dt * w_new;
     v2max = std::max(v2max, v_new.squaredNorm());  // one square root for all (sqrt is monotone)
   }
   double vmax = std::sqrt(v2max);

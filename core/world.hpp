@@ -293,14 +293,33 @@ class World {
   void integrate_soft(double& ke, double& pe, double& unbalanced, double& weight, double& vmax);
   void summarise_soft(int s);
   double branch_energy_of_state() const;
-  Vec2 point_velocity(int body, const ContactPoint& c, bool from, bool moved = false) const;
+  // Contact-point kinematics and loads. The rigid branch is inline (it runs
+  // for every contact point twice a step); soft rings go to world_soft.cpp.
+  Vec2 point_velocity(int body, const ContactPoint& c, bool from, bool moved = false) const {
+    if (soft_of_[body] >= 0) return ring_point_velocity(body, c, from);
+    // moved: the body has been integrated; the point is where it was at the
+    // start of the step, so the lever arm is taken from the old centre.
+    const Vec2 centre = moved ? Vec2(bodies_.x[body] - dt_ * bodies_.v[body]) : bodies_.x[body];
+    const Vec2 r = c.point - centre;
+    return bodies_.v[body] + bodies_.omega[body] * Vec2(-r.y(), r.x());
+  }
+  Vec2 ring_point_velocity(int body, const ContactPoint& c, bool from) const;
   void update_ring_velocities();
   void account_contact_work();
-  void apply_point_force(int body, const ContactPoint& c, bool from, const Vec2& F);
+  void apply_point_force(int body, const ContactPoint& c, bool from, const Vec2& F) {
+    if (soft_of_[body] >= 0) return ring_apply_force(body, c, from, F);
+    const Vec2 r = c.point - bodies_.x[body];
+    bodies_.f[body] += F;
+    bodies_.torque[body] += r.x() * F.y() - r.y() * F.x();
+  }
+  void ring_apply_force(int body, const ContactPoint& c, bool from, const Vec2& F);
   void rolling_resistance(PairState& p, const ContactParams& cp, const TangentSpring* old, ContactEnergy& e);
   void rolling_and_load_work(double& damping, double& friction);
   double disk_rolling_w2(int body, double kt_len) const;
-  double contact_mass(int body, const std::vector<ContactPoint>& pts, int own_pass) const;
+  double contact_mass(int body, const std::vector<ContactPoint>& pts, int own_pass) const {
+    return soft_of_[body] < 0 ? bodies_.mass[body] : ring_contact_mass(body, pts, own_pass);
+  }
+  double ring_contact_mass(int body, const std::vector<ContactPoint>& pts, int own_pass) const;
 
   WorldSettings settings_;
   std::vector<Material> materials_;

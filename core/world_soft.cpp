@@ -94,27 +94,14 @@ void World::update_soft_contours() {
   }
 }
 
-Vec2 World::point_velocity(int i, const ContactPoint& c, bool from, bool moved) const {
-  if (soft_of_[i] < 0) {
-    // moved: the body has been integrated; the point is where it was at the
-    // start of the step, so the lever arm is taken from the old centre.
-    const Vec2 centre = moved ? Vec2(bodies_.x[i] - dt_ * bodies_.v[i]) : bodies_.x[i];
-    const Vec2 r = c.point - centre;
-    return bodies_.v[i] + bodies_.omega[i] * Vec2(-r.y(), r.x());
-  }
+Vec2 World::ring_point_velocity(int i, const ContactPoint& c, bool from) const {
   const Vec2* v = &node_v_[node_start_[i]];
   if (from) return v[c.node];
   const int n = node_count(i);
   return (1 - c.t) * v[c.edge] + c.t * v[(c.edge + 1) % n];
 }
 
-void World::apply_point_force(int i, const ContactPoint& c, bool from, const Vec2& F) {
-  if (soft_of_[i] < 0) {
-    const Vec2 r = c.point - bodies_.x[i];
-    bodies_.f[i] += F;
-    bodies_.torque[i] += r.x() * F.y() - r.y() * F.x();
-    return;
-  }
+void World::ring_apply_force(int i, const ContactPoint& c, bool from, const Vec2& F) {
   Vec2* f = &node_f_[node_start_[i]];
   if (from) {
     f[c.node] += F;
@@ -128,9 +115,8 @@ void World::apply_point_force(int i, const ContactPoint& c, bool from, const Vec
 // Mass of the ring points of soft body i that the pair's points touch (each
 // ring point once, with the weight of its share: 1 for its own node, 1 - t
 // and t for the ends of an edge pressed by the other body), times the mass
-// scaling. A rigid body answers its mass.
-double World::contact_mass(int i, const std::vector<ContactPoint>& pts, int own_pass) const {
-  if (soft_of_[i] < 0) return bodies_.mass[i];
+// scaling (a rigid body's is its mass: World::contact_mass).
+double World::ring_contact_mass(int i, const std::vector<ContactPoint>& pts, int own_pass) const {
   const mf::SoftModel& m = soft_model(i);
   const int n = node_count(i);
   thread_local std::vector<double> share;
