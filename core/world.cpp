@@ -350,6 +350,16 @@ void World::broad_phase() {
 }
 
 // --- 3. narrow_phase: node-to-segment points, disk and wall fast paths -------
+// What disk_disk reads of a rigid disk (geom_of fills every field).
+BodyGeom World::disk_geom(int i) const {
+  BodyGeom g;
+  g.disk = true;
+  g.x = bodies_.x[i];
+  g.radius = shapes_[bodies_.shape[i]].disk_radius;
+  g.box = boxes_[i];
+  return g;
+}
+
 BodyGeom World::geom_of(int i) const {
   BodyGeom g;
   if (soft_of_[i] >= 0) {  // outline in world axes: identity body frame
@@ -389,6 +399,13 @@ void World::narrow_phase() {
     p.points.clear();
     // Most candidates are apart: test the boxes before assembling geometry.
     if (p.id.b >= 0 && !boxes_[p.id.a].overlaps(boxes_[p.id.b])) continue;
+    if (p.id.b >= 0 && is_disk(p.id.a) && is_disk(p.id.b)) {  // analytic: centres and radii only
+      collide_bodies(disk_geom(p.id.a), disk_geom(p.id.b), ns, p.points);
+      if (!p.points.empty()) ++contacts;
+      points += static_cast<int>(p.points.size());
+      for (const ContactPoint& c : p.points) max_depth = std::max(max_depth, c.depth);
+      continue;
+    }
     const BodyGeom a = geom_of(p.id.a);
     if (p.id.b >= 0) {
       collide_bodies(a, geom_of(p.id.b), ns, p.points);

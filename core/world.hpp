@@ -277,6 +277,7 @@ class World {
   void rebuild_candidates();
   bool needs_rebuild() const;
   BodyGeom geom_of(int i) const;
+  BodyGeom disk_geom(int i) const;
   double compute_stable_dt(DtLimit& lim) const;
   double soft_stable_dt(DtLimit& lim) const;
   // world_soft.cpp
