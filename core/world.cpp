@@ -127,6 +127,8 @@ void World::initialise() {
   cos_.resize(n);
   sin_.resize(n);
   nodes_stale_.assign(n, 0);
+  node_x_.assign(n, Vec2(0, 0));
+  node_theta_.assign(n, 0.0);
   disk_nodes_needed_.assign(n, 1);  // until the first candidate list says otherwise
   double rmin = INFINITY;
   // A wall catches nodes up to one grain size behind it.
@@ -257,6 +259,8 @@ void World::update_contours() {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     if (soft_of_[i] >= 0) continue;
     const RigidShape& s = shapes_[bodies_.shape[i]];
+    node_x_[i] = bodies_.x[i];  // the pose the nodes are placed at, now or on demand
+    node_theta_[i] = bodies_.theta[i];
     if (s.disk_radius > 0) {
       boxes_[i] = {bodies_.x[i].array() - s.disk_radius, bodies_.x[i].array() + s.disk_radius};
       if (disk_nodes_needed_[i]) place_nodes(static_cast<int>(i));
@@ -269,10 +273,10 @@ void World::update_contours() {
 
 Aabb World::place_nodes(int i) const {
   const RigidShape& s = shapes_[bodies_.shape[i]];
-  const double c = std::cos(bodies_.theta[i]), sn = std::sin(bodies_.theta[i]);
+  const double c = std::cos(node_theta_[i]), sn = std::sin(node_theta_[i]);
   cos_[i] = c;
   sin_[i] = sn;
-  const Vec2 x = bodies_.x[i];
+  const Vec2 x = node_x_[i];
   Vec2* out = &node_world_[node_start_[i]];
   Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
   for (const Vec2& p : s.contour.nodes) {
@@ -397,22 +401,17 @@ void World::narrow_phase() {
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     PairState& p = pairs_[k];
     p.points.clear();
-    // Most candidates are apart: test the boxes before assembling geometry.
-    if (p.id.b >= 0 && !boxes_[p.id.a].overlaps(boxes_[p.id.b])) continue;
-    if (p.id.b >= 0 && is_disk(p.id.a) && is_disk(p.id.b)) {  // analytic: centres and radii only
-      collide_bodies(disk_geom(p.id.a), disk_geom(p.id.b), ns, p.points);
-      if (!p.points.empty()) ++contacts;
-      points += static_cast<int>(p.points.size());
-      for (const ContactPoint& c : p.points) max_depth = std::max(max_depth, c.depth);
-      continue;
-    }
-    const BodyGeom a = geom_of(p.id.a);
     if (p.id.b >= 0) {
-      collide_bodies(a, geom_of(p.id.b), ns, p.points);
+      // Most candidates are apart: test the boxes before assembling geometry;
+      // two disks need only centres and radii (analytic contact).
+      if (!boxes_[p.id.a].overlaps(boxes_[p.id.b])) continue;
+      const bool disks = is_disk(p.id.a) && is_disk(p.id.b);
+      collide_bodies(disks ? disk_geom(p.id.a) : geom_of(p.id.a), disks ? disk_geom(p.id.b) : geom_of(p.id.b), ns,
+                     p.points);
       if (!p.points.empty()) ++contacts;
     } else {
       const Wall& w = walls_[-(p.id.b + 1)];
-      collide_wall(a, WallGeom{w.a, w.b, w.normal, wall_reach_}, ns, p.points);
+      collide_wall(geom_of(p.id.a), WallGeom{w.a, w.b, w.normal, wall_reach_}, ns, p.points);
     }
     points += static_cast<int>(p.points.size());
     for (const ContactPoint& c : p.points) max_depth = std::max(max_depth, c.depth);

@@ -264,7 +264,8 @@ class World {
 
  private:
   void update_contours();
-  // Rigid body i's contour nodes (and cos/sin) from its pose; returns their box.
+  // Rigid body i's contour nodes (and cos/sin) from the pose of the last
+  // update_contours; returns their box.
   Aabb place_nodes(int i) const;
   void mark_disk_nodes_needed();
   bool is_disk(int i) const { return soft_of_[i] < 0 && shapes_[bodies_.shape[i]].disk_radius > 0; }
@@ -335,9 +336,13 @@ class World {
   std::vector<int> node_start_{0};
   // A disk's nodes are placed only while a candidate partner is a polygon or
   // a soft grain (disk-disk and disk-wall contacts are analytic); otherwise
-  // they are marked stale and placed when nodes() is asked (outputs).
+  // they are marked stale and placed when nodes() is asked (outputs), at the
+  // pose of the step's update_contours (node_x_, node_theta_), as a placed
+  // body's nodes are.
   mutable std::vector<Vec2> node_world_;
   mutable std::vector<std::uint8_t> nodes_stale_;
+  std::vector<Vec2> node_x_;
+  std::vector<double> node_theta_;
   std::vector<std::uint8_t> disk_nodes_needed_;
   std::vector<Vec2> node_v_, node_f_;  // soft rings: point velocities and contact forces
   std::vector<int> soft_of_;           // body -> soft index or -1
