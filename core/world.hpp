@@ -242,7 +242,8 @@ class World {
   WorldHistory history() const;
   void restore(WorldHistory h);
   // World positions of body i's contour nodes (valid after a step; a disk's
-  // are placed here when the step did not need them).
+  // are placed here when the step did not need them, so call it from serial
+  // code only: outputs and measurements do).
   const Vec2* nodes(int i) const {
     if (nodes_stale_[i]) place_nodes(i);
     return &node_world_[node_start_[i]];
