@@ -110,17 +110,49 @@ void emit(const BodyGeom& from, const std::vector<RawHit>& hits, std::uint8_t pa
   out.insert(out.end(), outside.begin(), outside.end());
 }
 
+// True unless world point p is more than margin outside body `into`.
+bool within(const BodyGeom& into, const Vec2& p, double margin) {
+  if (into.disk) return (p - into.x).squaredNorm() < (into.radius + margin) * (into.radius + margin);
+  return into.query->within(into.to_body(p), margin);
+}
+
+// Rebuilds the list unless the nodes of `from` moved less than its margin
+// relative to `into` since its build. A rotation by delta moves a node at
+// radius r by the chord 2 r |sin(delta / 2)| = r |(c, s) - (c0, s0)|.
+void refresh(NodeList& l, const BodyGeom& from, const BodyGeom& into) {
+  const Vec2 rel = into.to_body(from.x);
+  const double c = from.cos_t * into.cos_t + from.sin_t * into.sin_t;
+  const double s = from.sin_t * into.cos_t - from.cos_t * into.sin_t;
+  const double moved = (rel - l.rel).norm() + from.node_radius * std::sqrt((c - l.c) * (c - l.c) + (s - l.s) * (s - l.s));
+  if (l.valid && moved < 0.999 * l.margin) return;  // 0.1%: the rounding of node positions
+  l.margin = into.disk ? 0.1 * into.radius : 0.4 * into.query->reach();
+  l.nodes.clear();
+  for (int k = 0; k < from.n_nodes; ++k)
+    if (within(into, from.nodes[k], l.margin)) l.nodes.push_back(k);
+  l.rel = rel;
+  l.c = c;
+  l.s = s;
+  l.valid = true;
+}
+
 // One pass: nodes of `from` against body `into`. sign = +1 when `from` is a.
-void node_pass(const BodyGeom& from, const BodyGeom& into, std::uint8_t pass, double sign,
+// list: the pass's node list, or null (every node is tested).
+void node_pass(const BodyGeom& from, const BodyGeom& into, std::uint8_t pass, double sign, NodeList* list,
                std::vector<RawHit>& hits, std::vector<ContactPoint>& out) {
   hits.clear();
-  for (int k = 0; k < from.n_nodes; ++k) {
+  auto test = [&](int k) {
     const Vec2& p = from.nodes[k];
     if (p.x() < into.box.lo.x() || p.x() > into.box.hi.x() || p.y() < into.box.lo.y() ||
         p.y() > into.box.hi.y())
-      continue;
+      return;
     ShapeHit s;
     if (inside_body(into, p, s)) hits.push_back({k, s.depth, p + s.depth * s.normal, s.normal, s.grad, s.edge, s.t});
+  };
+  if (list && from.node_radius > 0 && into.node_radius > 0) {
+    refresh(*list, from, into);
+    for (const std::int32_t k : list->nodes) test(k);
+  } else {
+    for (int k = 0; k < from.n_nodes; ++k) test(k);
   }
   auto depth_of = [&into](const Vec2& q, ShapeHit& s) { return signed_in_body(into, q, s); };
   emit(from, hits, pass, sign, 1.0, depth_of, out);
@@ -155,7 +187,7 @@ bool disk_disk(const BodyGeom& a, const BodyGeom& b, double len, double d_ref, C
 }  // namespace
 
 void collide_bodies(const BodyGeom& a, const BodyGeom& b, const NarrowPhaseSettings& s,
-                    std::vector<ContactPoint>& out) {
+                    std::vector<ContactPoint>& out, PairNodeLists* lists) {
   if (!a.box.overlaps(b.box)) return;
   if (a.disk && b.disk) {
     ContactPoint c;
@@ -163,8 +195,8 @@ void collide_bodies(const BodyGeom& a, const BodyGeom& b, const NarrowPhaseSetti
     return;
   }
   thread_local std::vector<RawHit> hits;
-  node_pass(a, b, 0, +1.0, hits, out);
-  node_pass(b, a, 1, -1.0, hits, out);
+  node_pass(a, b, 0, +1.0, lists ? &lists->pass[0] : nullptr, hits, out);
+  node_pass(b, a, 1, -1.0, lists ? &lists->pass[1] : nullptr, hits, out);
 }
 
 void collide_wall(const BodyGeom& a, const WallGeom& w, const NarrowPhaseSettings& s,

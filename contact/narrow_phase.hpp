@@ -45,6 +45,7 @@ struct BodyGeom {
   const geom::Vec2* nodes = nullptr;  // [m] contour nodes, world
   const double* tributary = nullptr;  // [m] tributary length per node
   int n_nodes = 0;
+  double node_radius = 0;        // [m] rigid bodies: bound on |node - x|; 0: no rigid frame (soft)
   Aabb box;                      // [m] exact box of the contour
   geom::Vec2 to_body(const geom::Vec2& p) const {
     const geom::Vec2 d = p - x;
@@ -93,8 +94,26 @@ struct NarrowPhaseSettings {
 };
 
 // Appends the contact points of body a against body b.
+// Verlet-style list of one node pass of two rigid bodies: the nodes of
+// `from` that were inside `into` or at most `margin` outside it, at a
+// relative pose (from's centre and rotation in into's frame). While the
+// nodes have moved less than the margin relative to `into` since (a bound
+// from the relative translation and rotation), no other node can be inside,
+// so the pass tests only these: the same hits, in the same order.
+struct NodeList {
+  std::vector<std::int32_t> nodes;
+  geom::Vec2 rel{0, 0};          // [m] from's centre in into's body frame at the build
+  double c = 1, s = 0;           // cos, sin of the relative rotation at the build
+  double margin = 0;             // [m]
+  bool valid = false;
+};
+struct PairNodeLists {
+  NodeList pass[2];              // 0: a's nodes in b, 1: b's nodes in a
+};
+
+// lists: optional, kept by the caller between steps for this pair (a, b).
 void collide_bodies(const BodyGeom& a, const BodyGeom& b, const NarrowPhaseSettings& s,
-                    std::vector<ContactPoint>& out);
+                    std::vector<ContactPoint>& out, PairNodeLists* lists = nullptr);
 // Appends the contact points of body a against a wall (b = the wall).
 void collide_wall(const BodyGeom& a, const WallGeom& w, const NarrowPhaseSettings& s,
                   std::vector<ContactPoint>& out);

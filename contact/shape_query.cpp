@@ -19,6 +19,12 @@ ShapeQuery::ShapeQuery(const geom::Contour& outline, double reach, double smooth
     hi = hi.cwiseMax(v_[i]);
   }
   for (int i = 0; i < n; ++i) vert_n_[i] = (edge_n_[(i + n - 1) % n] + edge_n_[i]).normalized();
+  edges_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    edges_[i].a = v_[i];
+    edges_[i].ab = v_[(i + 1) % n] - v_[i];
+    edges_[i].len2 = edges_[i].ab.squaredNorm();
+  }
   inner_lo_ = lo;
   inner_hi_ = hi;
   lo = lo.array() - reach_;
@@ -61,13 +67,42 @@ ShapeQuery::ShapeQuery(const geom::Contour& outline, double reach, double smooth
       }
       if (!touched && !geom::contains(v_, 0.5 * (clo + chi))) cell_outside_[static_cast<std::size_t>(y) * nx_ + x] = 1;
     }
+  if (classify_cells) classify_fine_cells();
+}
+
+// A fine cell is wholly outside when its centre is outside and farther from
+// the outline than its half diagonal (plus a margin for the rounding of the
+// cell index). The side and distance come from nearest(), the query's own
+// answer, so the fast path never disagrees with it.
+void ShapeQuery::classify_fine_cells() {
+  const int fnx = nx_ * kFine, fny = ny_ * kFine;
+  const double fine = cell_ / kFine, clear = 0.5 * std::sqrt(2.0) * fine * (1 + 1e-6);
+  fine_outside_.assign((static_cast<std::size_t>(fnx) * fny + 63) / 64, 0);
+  for (int y = 0; y < fny; ++y)
+    for (int x = 0; x < fnx; ++x) {
+      const std::size_t c = static_cast<std::size_t>(y / kFine) * nx_ + x / kFine;
+      const Vec2 centre = lo_ + fine * Vec2(x + 0.5, y + 0.5);
+      Nearest m;
+      const bool out = cell_outside_[c] ? true
+                       : nearest(centre, c, m) ? m.sigma < 0 && m.dmin > clear
+                                               : reach_ > clear && !geom::contains(v_, centre);
+      const std::size_t bit = static_cast<std::size_t>(y) * fnx + x;
+      if (out) fine_outside_[bit / 64] |= std::uint64_t{1} << (bit % 64);
+    }
+}
+
+// fx, fy: the point in cell units, inside the grid.
+bool ShapeQuery::fine_outside(double fx, double fy) const {
+  const std::size_t bit = static_cast<std::size_t>(fy * kFine) * (static_cast<std::size_t>(nx_) * kFine) +
+                          static_cast<std::size_t>(fx * kFine);
+  return (fine_outside_[bit / 64] >> (bit % 64)) & 1;
 }
 
 bool ShapeQuery::inside(const Vec2& p, ShapeHit& hit) const {
   const double fx = (p.x() - lo_.x()) / cell_, fy = (p.y() - lo_.y()) / cell_;
   if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return false;
   const std::size_t c = static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx);
-  if (cell_outside_[c]) return false;
+  if (cell_outside_[c] || (!fine_outside_.empty() && fine_outside(fx, fy))) return false;
   Nearest m;
   if (!nearest(p, c, m) || m.sigma < 0) return false;  // outside: no blending needed
   finish(p, c, m, hit);
@@ -84,18 +119,33 @@ bool ShapeQuery::signed_depth(const Vec2& p, ShapeHit& hit) const {
   return std::abs(hit.depth) <= reach_;
 }
 
+bool ShapeQuery::within(const Vec2& p, double margin) const {
+  const double fx = (p.x() - lo_.x()) / cell_, fy = (p.y() - lo_.y()) / cell_;
+  if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return false;  // farther than reach
+  Nearest m;
+  if (!nearest(p, static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx), m)) return false;
+  return m.sigma > 0 || m.dmin <= margin;
+}
+
 // Nearest listed edge within the reach, the side of p by the closest
 // feature, and the distance to the second-nearest edge.
 bool ShapeQuery::nearest(const Vec2& p, std::size_t c, Nearest& m) const {
   const int n = static_cast<int>(v_.size());
   double best = reach_ * reach_, second = INFINITY, best_t = 0;
   int best_edge = -1;
-  for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+  const std::int32_t k0 = cell_start_[c], k1 = cell_start_[c + 1];
+  const bool keep = k1 - k0 <= kKept;
+  m.kept = keep ? k1 - k0 : 0;
+  for (std::int32_t k = k0; k < k1; ++k) {
     const int i = cell_edges_[k];
-    const Vec2& a = v_[i];
-    const Vec2 ab = v_[(i + 1) % n] - a;
-    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    const double d2 = (a + t * ab - p).squaredNorm();
+    const Edge& e = edges_[i];
+    const double t = std::clamp((p - e.a).dot(e.ab) / e.len2, 0.0, 1.0);
+    const Vec2 off = e.a + t * e.ab - p;
+    const double d2 = off.squaredNorm();
+    if (keep) {
+      m.off[k - k0] = off;
+      m.off2[k - k0] = d2;
+    }
     if (d2 < best) {
       second = best_edge >= 0 ? best : second;
       best = d2;
@@ -106,8 +156,7 @@ bool ShapeQuery::nearest(const Vec2& p, std::size_t c, Nearest& m) const {
     }
   }
   if (best_edge < 0) return false;
-  const Vec2& a = v_[best_edge];
-  m.q = a + best_t * (v_[(best_edge + 1) % n] - a);
+  m.q = edges_[best_edge].a + best_t * edges_[best_edge].ab;
   m.feature_n = best_t <= 0.0   ? vert_n_[best_edge]
                 : best_t >= 1.0 ? vert_n_[(best_edge + 1) % n]
                                 : edge_n_[best_edge];
@@ -130,7 +179,6 @@ void ShapeQuery::finish(const Vec2& p, std::size_t c, const Nearest& m, ShapeHit
     hit.grad = 1;
     return;
   }
-  const int n = static_cast<int>(v_.size());
   const Vec2 u1 = (p - m.q) / dmin;  // grad of the nearest distance
   Vec2 grad_d = u1;
   double d = dmin;
@@ -139,14 +187,21 @@ void ShapeQuery::finish(const Vec2& p, std::size_t c, const Nearest& m, ShapeHit
   if (smooth_ > 0 && m.second - dmin < 30 * smooth_) {
     double S = 0;
     Vec2 wu(0, 0);
-    for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-      const int i = cell_edges_[k];
-      const Vec2& e0 = v_[i];
-      const Vec2 ab = v_[(i + 1) % n] - e0;
-      const double t = std::clamp((p - e0).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-      const Vec2 r = p - (e0 + t * ab);
-      const double di = r.norm();
-      const double w = std::exp(-(di - dmin) / smooth_);
+    const std::int32_t k0 = cell_start_[c];
+    for (std::int32_t k = k0; k < cell_start_[c + 1]; ++k) {
+      Vec2 r;
+      double di;
+      if (m.kept > 0) {  // the offsets nearest() found, negated: r = p - nearest point
+        r = -m.off[k - k0];
+        di = std::sqrt(m.off2[k - k0]);
+      } else {
+        const Edge& ed = edges_[cell_edges_[k]];
+        const double t = std::clamp((p - ed.a).dot(ed.ab) / ed.len2, 0.0, 1.0);
+        r = p - (ed.a + t * ed.ab);
+        di = r.norm();
+      }
+      // exp(-0) is 1: the nearest edge (and a vertex's second edge) need no call.
+      const double w = di == dmin ? 1.0 : std::exp(-(di - dmin) / smooth_);
       if (w < 1e-300 || di <= 1e-300) continue;
       S += w;
       wu += w * r / di;

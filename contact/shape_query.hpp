@@ -56,22 +56,44 @@ class ShapeQuery {
   // True when p is inside by depth > 0. Cells that lie wholly outside the
   // outline answer at once (most nodes tested by the narrow phase are there).
   bool inside(const geom::Vec2& p, ShapeHit& hit) const;
+  // False when p is certainly more than margin (<= reach) outside.
+  bool within(const geom::Vec2& p, double margin) const;
   double reach() const { return reach_; }
 
  private:
+  // Listed edges of a cell whose offsets nearest() keeps for finish()'s
+  // blend (longer lists are recomputed there).
+  static constexpr int kKept = 16;
   struct Nearest {  // the nearest edge of a point and its side
     geom::Vec2 q{0, 0}, feature_n{0, 0};
     double dmin = 0, second = 0, sigma = 1, t = 0;
     int edge = -1;
+    int kept = 0;                  // offsets kept: all listed edges of the cell, or 0
+    geom::Vec2 off[kKept];         // [m] nearest point on listed edge k minus p
+    double off2[kKept];            // [m^2] its squared length
+  };
+  struct Edge {  // edge i -> i+1: start, vector to the end, its squared length
+    geom::Vec2 a{0, 0}, ab{0, 0};
+    double len2 = 0;
   };
   bool nearest(const geom::Vec2& p, std::size_t cell, Nearest& m) const;
   void finish(const geom::Vec2& p, std::size_t cell, const Nearest& m, ShapeHit& hit) const;
+  void classify_fine_cells();
+  bool fine_outside(double fx, double fy) const;
+
+  // Fine cells per cell side for the outside bits: most nodes a narrow phase
+  // tests lie outside within a few mm of the outline, in cells that hold
+  // edges; a fine cell whose centre is outside by more than its half
+  // diagonal answers them without a distance search.
+  static constexpr int kFine = 8;
 
   geom::Contour v_;                   // vertices
+  std::vector<Edge> edges_;           // edge i -> i+1, in index order
   std::vector<geom::Vec2> edge_n_;    // outward unit normal of edge i -> i+1
   std::vector<geom::Vec2> vert_n_;    // pseudo-normal at vertex i
   std::vector<std::int32_t> cell_start_, cell_edges_;
   std::vector<std::uint8_t> cell_outside_;  // 1: the cell holds no point of the polygon
+  std::vector<std::uint64_t> fine_outside_;  // bit per fine cell (row-major, nx_ kFine per row): wholly outside
   geom::Vec2 lo_{0, 0};
   geom::Vec2 inner_lo_{0, 0}, inner_hi_{0, 0};  // the outline's own box
   double cell_ = 1, reach_ = 0, smooth_ = 0;

@@ -323,7 +323,10 @@ void World::rebuild_candidates() {
   for (PairState& p : next) {
     auto it = std::lower_bound(order.begin(), order.end(), p.id,
                                [&](std::size_t k, const CandidatePair& id) { return pairs_[k].id < id; });
-    if (it != order.end() && pairs_[*it].id == p.id) p.springs = std::move(pairs_[*it].springs);
+    if (it != order.end() && pairs_[*it].id == p.id) {
+      p.springs = std::move(pairs_[*it].springs);
+      p.lists = std::move(pairs_[*it].lists);
+    }
   }
   pairs_ = std::move(next);
   mark_disk_nodes_needed();
@@ -383,6 +386,7 @@ BodyGeom World::geom_of(int i) const {
   g.radius = s.disk_radius;
   g.query = &s.query;
   g.nodes = &node_world_[node_start_[i]];
+  g.node_radius = s.bound_radius;
   g.tributary = s.contour.tributary.data();
   g.n_nodes = node_count(i);
   g.box = boxes_[i];
@@ -407,7 +411,7 @@ void World::narrow_phase() {
       if (!boxes_[p.id.a].overlaps(boxes_[p.id.b])) continue;
       const bool disks = is_disk(p.id.a) && is_disk(p.id.b);
       collide_bodies(disks ? disk_geom(p.id.a) : geom_of(p.id.a), disks ? disk_geom(p.id.b) : geom_of(p.id.b), ns,
-                     p.points);
+                     p.points, &p.lists);
       if (!p.points.empty()) ++contacts;
     } else {
       const Wall& w = walls_[-(p.id.b + 1)];

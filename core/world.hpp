@@ -108,6 +108,7 @@ struct Bodies {
 struct PairState {
   CandidatePair id;
   std::vector<ContactPoint> points;   // this step
+  PairNodeLists lists;                // node lists of its two passes (rigid pairs; a cache)
   std::vector<TangentSpring> springs; // tangential history by (pass, node); a rolling spring,
                                       // if any, last with pass 2, node -1, xi.x = theta_r [rad]
   // Rolling moments on a this step (rolling_resistance.hpp), for the work
