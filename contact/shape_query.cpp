@@ -6,23 +6,30 @@
 namespace sg {
 using geom::Vec2;
 
-ShapeQuery::ShapeQuery(const geom::Contour& outline, double reach, double smooth, bool classify_cells)
-    : v_(outline), reach_(reach), smooth_(smooth) {
-  const int n = static_cast<int>(v_.size());
+ShapeQuery::ShapeQuery(const geom::Contour& outline, double reach, double smooth, bool classify_cells) {
+  assign(outline.data(), static_cast<int>(outline.size()), reach, smooth, classify_cells);
+}
+
+// Every buffer keeps its capacity: soft outlines are rebuilt every step.
+void ShapeQuery::assign(const Vec2* outline, int n, double reach, double smooth, bool classify_cells) {
+  v_.assign(outline, outline + n);
+  reach_ = reach;
+  smooth_ = smooth;
+  auto next = [n](int i) { return i + 1 == n ? 0 : i + 1; };
   edge_n_.resize(n);
   vert_n_.resize(n);
   Vec2 lo = v_[0], hi = v_[0];
   for (int i = 0; i < n; ++i) {
-    const Vec2 e = v_[(i + 1) % n] - v_[i];
+    const Vec2 e = v_[next(i)] - v_[i];
     edge_n_[i] = Vec2(e.y(), -e.x()).normalized();  // right of a CCW edge = outside
     lo = lo.cwiseMin(v_[i]);
     hi = hi.cwiseMax(v_[i]);
   }
-  for (int i = 0; i < n; ++i) vert_n_[i] = (edge_n_[(i + n - 1) % n] + edge_n_[i]).normalized();
+  for (int i = 0; i < n; ++i) vert_n_[i] = (edge_n_[i == 0 ? n - 1 : i - 1] + edge_n_[i]).normalized();
   edges_.resize(n);
   for (int i = 0; i < n; ++i) {
     edges_[i].a = v_[i];
-    edges_[i].ab = v_[(i + 1) % n] - v_[i];
+    edges_[i].ab = v_[next(i)] - v_[i];
     edges_[i].len2 = edges_[i].ab.squaredNorm();
   }
   inner_lo_ = lo;
@@ -36,23 +43,40 @@ ShapeQuery::ShapeQuery(const geom::Contour& outline, double reach, double smooth
   nx_ = std::max(1, static_cast<int>(std::ceil(ext.x() / cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil(ext.y() / cell_)));
   // Counting sort of (cell, edge) entries: edges in index order per cell.
+  // Cell range of each edge's box grown by the reach: x0, x1, y0, y1.
   const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
-  auto for_cells_of = [&](int i, auto&& fn) {
-    const Vec2 a = v_[i], b = v_[(i + 1) % n];
+  edge_cells_.resize(4 * static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const Vec2 a = v_[i], b = v_[next(i)];
     const Vec2 elo = a.cwiseMin(b).array() - reach_, ehi = a.cwiseMax(b).array() + reach_;
-    const int x0 = std::max(0, static_cast<int>(std::floor((elo.x() - lo_.x()) / cell_)));
-    const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((ehi.x() - lo_.x()) / cell_)));
-    const int y0 = std::max(0, static_cast<int>(std::floor((elo.y() - lo_.y()) / cell_)));
-    const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((ehi.y() - lo_.y()) / cell_)));
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) fn(static_cast<std::size_t>(y) * nx_ + x);
-  };
+    std::int32_t* r = &edge_cells_[4 * static_cast<std::size_t>(i)];
+    r[0] = std::max(0, static_cast<int>(std::floor((elo.x() - lo_.x()) / cell_)));
+    r[1] = std::min(nx_ - 1, static_cast<int>(std::floor((ehi.x() - lo_.x()) / cell_)));
+    r[2] = std::max(0, static_cast<int>(std::floor((elo.y() - lo_.y()) / cell_)));
+    r[3] = std::min(ny_ - 1, static_cast<int>(std::floor((ehi.y() - lo_.y()) / cell_)));
+  }
+  // Local restrict pointers: an int store may alias nx_ and the vectors'
+  // data pointers, which the compiler would reload for every entry.
+  const std::size_t nx = static_cast<std::size_t>(nx_);
+  const std::int32_t* __restrict range = edge_cells_.data();
   cell_start_.assign(cells + 1, 0);
-  for (int i = 0; i < n; ++i) for_cells_of(i, [&](std::size_t c) { ++cell_start_[c + 1]; });
-  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  std::int32_t* __restrict start = cell_start_.data();
+  for (int i = 0; i < n; ++i) {
+    const std::int32_t* r = range + 4 * static_cast<std::size_t>(i);
+    for (int y = r[2]; y <= r[3]; ++y)
+      for (int x = r[0]; x <= r[1]; ++x) ++start[static_cast<std::size_t>(y) * nx + x + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
   cell_edges_.resize(cell_start_[cells]);
-  std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (int i = 0; i < n; ++i) for_cells_of(i, [&](std::size_t c) { cell_edges_[fill[c]++] = i; });
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  std::int32_t* __restrict fill = fill_.data();
+  std::int32_t* __restrict list = cell_edges_.data();
+  for (int i = 0; i < n; ++i) {
+    const std::int32_t* r = range + 4 * static_cast<std::size_t>(i);
+    for (int y = r[2]; y <= r[3]; ++y)
+      for (int x = r[0]; x <= r[1]; ++x) list[fill[static_cast<std::size_t>(y) * nx + x]++] = i;
+  }
+  fine_outside_.clear();
   // A cell no edge's box touches is wholly inside or wholly outside: its
   // centre decides.
   cell_outside_.assign(cells, 0);

@@ -50,6 +50,8 @@ class ShapeQuery {
   // for inside(); O(cells x edges) to build, worth it for rigid shapes built
   // once, not for soft outlines rebuilt every step).
   ShapeQuery(const geom::Contour& outline, double reach, double smooth = 0, bool classify_cells = true);
+  // The same for the n points at outline, reusing this query's storage.
+  void assign(const geom::Vec2* outline, int n, double reach, double smooth, bool classify_cells);
   // Signed depth of p (body frame); false if p is farther than reach from
   // the outline (then nothing is filled).
   bool signed_depth(const geom::Vec2& p, ShapeHit& hit) const;
@@ -92,6 +94,7 @@ class ShapeQuery {
   std::vector<geom::Vec2> edge_n_;    // outward unit normal of edge i -> i+1
   std::vector<geom::Vec2> vert_n_;    // pseudo-normal at vertex i
   std::vector<std::int32_t> cell_start_, cell_edges_;
+  std::vector<std::int32_t> edge_cells_, fill_;  // build scratch: cell range per edge, fill cursors
   std::vector<std::uint8_t> cell_outside_;  // 1: the cell holds no point of the polygon
   std::vector<std::uint64_t> fine_outside_;  // bit per fine cell (row-major, nx_ kFine per row): wholly outside
   geom::Vec2 lo_{0, 0};

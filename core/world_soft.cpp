@@ -89,8 +89,7 @@ void World::update_soft_contours() {
       hi = hi.cwiseMax(ring[b]);
     }
     boxes_[i] = {lo, hi};
-    soft_.query[k] = ShapeQuery(geom::Contour(ring, ring + node_count(i)), sh.reach,
-                                settings_.smooth_fraction * sh.model->spacing(), false);
+    soft_.query[k].assign(ring, node_count(i), sh.reach, settings_.smooth_fraction * sh.model->spacing(), false);
   }
 }
 
@@ -191,7 +190,7 @@ void World::soft_internal_forces() {
     try {
       soft_batch_forces(b);
     } catch (const mf::InvertedPoint& e) {
-      const int k = b.k[e.lane];
+      const int k = b.k[e.lane < b.lanes ? e.lane : 0];  // a padding lane copies lane 0
       errors[k] = "soft body " + std::to_string(soft_.body[k]) + ", step " + std::to_string(step_) + ": " + e.what();
       continue;
     }
@@ -212,7 +211,8 @@ void World::soft_internal_forces() {
 }
 
 // Soft bodies in groups of mf::kernel_lanes of one shape, in index order;
-// what is left of each shape goes one by one.
+// what is left of each shape is one partial group (padded in
+// soft_batch_forces), or a single body.
 std::vector<World::SoftBatch> World::soft_batches() const {
   std::vector<std::vector<int>> by_shape(soft_shapes_.size());
   for (int k = 0; k < static_cast<int>(soft_.size()); ++k) by_shape[soft_.shape[k]].push_back(k);
@@ -225,13 +225,21 @@ std::vector<World::SoftBatch> World::soft_batches() const {
       for (int l = 0; l < b.lanes; ++l) b.k[l] = ks[j + l];
       out.push_back(b);
     }
-    for (; j < ks.size(); ++j) out.push_back(SoftBatch{{ks[j]}, 1});
+    if (j < ks.size()) {
+      SoftBatch b;
+      b.lanes = static_cast<int>(ks.size() - j);
+      for (int l = 0; l < b.lanes; ++l) b.k[l] = ks[j + l];
+      out.push_back(b);
+    }
   }
   return out;
 }
 
 // Internal forces of one batch into soft_.f, energies into soft_energy_ and
-// branch_energy_.
+// branch_energy_. A partial batch of two or more bodies is filled up with
+// copies of its first body (positions shared, forces and Maxwell state into
+// scratch): one batched sweep costs about two single-body calls, and a lane's
+// bits do not depend on its neighbours (meshfree/soft_kernel.hpp).
 void World::soft_batch_forces(const SoftBatch& b) {
   constexpr int L = mf::kernel_lanes;
   const mf::SoftModel& m = *soft_shapes_[soft_.shape[b.k[0]]].model;
@@ -250,10 +258,28 @@ void World::soft_batch_forces(const SoftBatch& b) {
       mxp[l] = &mx[l];
     }
   }
-  if (b.lanes == L)
-    m.internal_forces_batch(p, f, e, mxp);
-  else
+  if (b.lanes == 1) {
     e[0] = m.internal_forces(p[0], f[0], mxp[0]);
+  } else {
+    thread_local std::vector<Vec2> pad_f, pad_fb;
+    thread_local std::vector<double> pad_state;
+    const int k0 = b.k[0], nodes = soft_.node_start[k0 + 1] - soft_.node_start[k0];
+    const std::size_t states = soft_.maxwell_start[k0 + 1] - soft_.maxwell_start[k0];
+    pad_f.resize(static_cast<std::size_t>(nodes) * L);
+    pad_fb.resize(maxwell ? static_cast<std::size_t>(nodes) * L : 0);
+    pad_state.resize(states * L);
+    for (int l = b.lanes; l < L; ++l) {
+      p[l] = p[0];
+      f[l] = &pad_f[static_cast<std::size_t>(nodes) * l];
+      if (maxwell) {
+        double* st = &pad_state[states * l];
+        std::copy_n(&soft_.maxwell[soft_.maxwell_start[k0]], states, st);
+        mx[l] = mf::MaxwellStep{st, dt_, &pad_fb[static_cast<std::size_t>(nodes) * l], 0};
+        mxp[l] = &mx[l];
+      }
+    }
+    m.internal_forces_batch(p, f, e, mxp);
+  }
   for (int l = 0; l < b.lanes; ++l) {
     soft_energy_[b.k[l]] = e[l];
     if (maxwell) branch_energy_[b.k[l]] = mx[l].energy;

@@ -290,3 +290,45 @@ TEST(SoftWorld, ThreadCountDoesNotChangeTheResult) {
 
 }  // namespace
 }  // namespace sg
+
+// Three discs of one shape are one partial kernel batch, padded with copies
+// of the first (world_soft.cpp); one disc alone takes the single-body path.
+// Apart and spinning (so they strain), with a Maxwell branch (whose state
+// the padding lanes must not touch), each disc of the three must follow the
+// lone disc's trajectory bit for bit.
+#include <cstring>
+
+namespace sg {
+namespace {
+
+TEST(SoftWorld, PaddedBatchLanesFollowTheLoneBodyBitForBit) {
+  mf::SoftMaterial visco;
+  visco.maxwell = {0.4, 0.002};
+  auto run = [&](const std::vector<int>& which) {
+    World w = test::make_world(ContactParams{}, {0, 0});
+    const int s = w.add_soft_shape("rubber", geom::circle_polygon(0.02, 40), visco, mf::SoftSettings{0.005});
+    for (int k : which) w.add_soft_body(s, 0, Vec2(0.3 * k, 0.4), 0.3 * k);
+    SoftBodies& sb = w.soft();
+    for (std::size_t b = 0; b < which.size(); ++b)
+      for (int j = sb.node_start[b]; j < sb.node_start[b + 1]; ++j) {
+        const Vec2 r = sb.p[j] - w.bodies().x[static_cast<int>(b)];
+        sb.v[j] = Vec2(0.5, 0) + (30.0 + 10 * which[b]) * Vec2(-r.y(), r.x());
+      }
+    w.initialise();
+    for (int i = 0; i < 2000; ++i) w.step();
+    EXPECT_GT(w.energy().elastic, 0);
+    std::vector<std::vector<Vec2>> nodes;
+    for (std::size_t b = 0; b < which.size(); ++b)
+      nodes.emplace_back(&sb.p[sb.node_start[b]], &sb.p[sb.node_start[b + 1]]);
+    return nodes;
+  };
+  const auto three = run({0, 1, 2});
+  for (int k = 0; k < 3; ++k) {
+    const auto alone = run({k});
+    ASSERT_EQ(alone[0].size(), three[k].size());
+    EXPECT_EQ(std::memcmp(alone[0].data(), three[k].data(), alone[0].size() * sizeof(Vec2)), 0) << "disc " << k;
+  }
+}
+
+}  // namespace
+}  // namespace sg
