@@ -10,9 +10,12 @@
 // 4. Pore pixelization of a 2000-grain snapshot, and the scipy/scikit-image
 //    peer on the same mask (bench_pores.hpp); --snapshot PATH to use another.
 //   --only NAME runs one group: angular, disks, efg, pores; pores_study runs
-//   the resolution study of docs/pores.md (only when asked).
+//   the resolution study of docs/pores.md, fullscale (or fullscale_srm0,
+//   fullscale_srm30) the 2000-grain seed-001 deposition + oedometer wall
+//   times (bench_fullscale.hpp); these two only when asked.
 // Numbers are measurements of this machine: compare ratios, not seconds.
 #include "bench_efg.hpp"
+#include "bench_fullscale.hpp"
 #include "bench_pores.hpp"
 #include "core/deposition.hpp"
 #include "core/oedometer.hpp"
@@ -145,6 +148,11 @@ int main(int argc, char** argv) {
                                               : snapshot;
     for (const Row& r : sg::bench::pores_rows(snap, "/tmp/softgrain_bench_pores")) rows.push_back(r);
   }
+  // Full scale (tens of minutes to hours): only when asked.
+  if (only == "fullscale" || only == "fullscale_srm0" || only == "fullscale_srm30")
+    for (const Row& r : sg::bench::fullscale_rows("/tmp/softgrain_bench_fullscale",
+                                                  only == "fullscale" ? "" : only.substr(10)))
+      rows.push_back(r);
   if (only == "pores_study") {
     const std::string snap =
         snapshot.empty() ? deposited(SOFTGRAIN_SOURCE_DIR "/data/examples/demo.toml", "/tmp/softgrain_bench_demo") : snapshot;

@@ -1,6 +1,7 @@
 // Pore pixelization: benchmark against the scipy/scikit-image peer and the
 // resolution study of docs/pores.md.
 #include "bench_pores.hpp"
+#include "bench_process.hpp"
 
 #include "core/snapshot.hpp"
 #include "geometry/pore_report.hpp"
@@ -9,10 +10,6 @@
 #include "geometry/psd.hpp"
 #include "geometry/raster.hpp"
 
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -28,57 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 using clk = std::chrono::steady_clock;
 double since(clk::time_point t0) { return std::chrono::duration<double>(clk::now() - t0).count(); }
-
-struct Proc {
-  int code = -1;
-  double seconds = 0, peak_mb = 0;
-  std::string out;
-};
-
-// Runs argv with stdout and stderr into a file; wall time and the child's
-// peak resident memory (wait4).
-Proc run(const std::vector<std::string>& argv, const std::string& log) {
-  Proc p;
-  const auto t0 = clk::now();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(fd, 1), dup2(fd, 2);
-    std::vector<char*> a;
-    for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-    a.push_back(nullptr);
-    execv(a[0], a.data());
-    _exit(127);
-  }
-  int status = 0;
-  rusage ru{};
-  wait4(pid, &status, 0, &ru);
-  p.seconds = since(t0);
-  p.peak_mb = ru.ru_maxrss / 1024.0;
-  p.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  p.out = ss.str();
-  return p;
-}
-
-// The number after "key": in a JSON text, the first one after the key
-// `within` when given (our summaries repeat names across objects).
-double json_value(const std::string& text, const std::string& key, const std::string& within = "") {
-  const std::size_t from = within.empty() ? 0 : text.find("\"" + within + "\"");
-  if (from == std::string::npos) return NAN;
-  const std::size_t k = text.find("\"" + key + "\"", from);
-  if (k == std::string::npos) return NAN;
-  return std::strtod(text.c_str() + text.find(':', k) + 1, nullptr);
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 struct CsvPore {
   double x, y, r, area;
