@@ -130,6 +130,8 @@ void World::initialise() {
   node_x_.assign(n, Vec2(0, 0));
   node_theta_.assign(n, 0.0);
   disk_nodes_needed_.assign(n, 1);  // until the first candidate list says otherwise
+  soft_query_needed_.assign(soft_.size(), 1);
+  soft_query_stale_.assign(soft_.size(), 0);
   double rmin = INFINITY;
   // A wall catches nodes up to one grain size behind it.
   wall_reach_ = 0;
@@ -330,6 +332,10 @@ void World::rebuild_candidates() {
   }
   pairs_ = std::move(next);
   mark_disk_nodes_needed();
+  // Rings were interpolated in this step's update_contours: a query needed
+  // from now on is built from them, as update_contours would have.
+  for (std::size_t k = 0; k < soft_.size(); ++k)
+    if (soft_query_needed_[k] && soft_query_stale_[k]) build_soft_query(static_cast<int>(k));
   ref_x_ = bodies_.x;
   ref_theta_ = bodies_.theta;
   ref_box_ = boxes_;
@@ -342,8 +348,11 @@ void World::rebuild_candidates() {
 // whenever the candidate list changes (a rebuild, a restore).
 void World::mark_disk_nodes_needed() {
   std::fill(disk_nodes_needed_.begin(), disk_nodes_needed_.end(), 0);
+  std::fill(soft_query_needed_.begin(), soft_query_needed_.end(), 0);
   for (const PairState& p : pairs_) {
     if (p.id.b < 0) continue;
+    if (soft_of_[p.id.a] >= 0) soft_query_needed_[soft_of_[p.id.a]] = 1;
+    if (soft_of_[p.id.b] >= 0) soft_query_needed_[soft_of_[p.id.b]] = 1;
     if (is_disk(p.id.a) && !is_disk(p.id.b)) disk_nodes_needed_[p.id.a] = 1;
     if (is_disk(p.id.b) && !is_disk(p.id.a)) disk_nodes_needed_[p.id.b] = 1;
   }

@@ -285,6 +285,7 @@ class World {
   double soft_stable_dt(DtLimit& lim) const;
   // world_soft.cpp
   void update_soft_contours();
+  void build_soft_query(int k);
   void soft_internal_forces();
   struct SoftBatch {  // soft body indices k[0..lanes) of one shape
     int k[mf::kernel_lanes] = {};
@@ -346,6 +347,9 @@ class World {
   std::vector<Vec2> node_x_;
   std::vector<double> node_theta_;
   std::vector<std::uint8_t> disk_nodes_needed_;
+  // Soft body k's outline query is built only while it has a body (not only
+  // wall) candidate partner, whose nodes the narrow phase tests against it.
+  std::vector<std::uint8_t> soft_query_needed_, soft_query_stale_;
   std::vector<Vec2> node_v_, node_f_;  // soft rings: point velocities and contact forces
   std::vector<int> soft_of_;           // body -> soft index or -1
   std::vector<SoftShape> soft_shapes_;

@@ -89,8 +89,17 @@ void World::update_soft_contours() {
       hi = hi.cwiseMax(ring[b]);
     }
     boxes_[i] = {lo, hi};
-    soft_.query[k].assign(ring, node_count(i), sh.reach, settings_.smooth_fraction * sh.model->spacing(), false);
+    if (soft_query_needed_[k]) build_soft_query(static_cast<int>(k));
+    else soft_query_stale_[k] = 1;
   }
+}
+
+void World::build_soft_query(int k) {
+  const int i = soft_.body[k];
+  const SoftShape& sh = soft_shapes_[soft_.shape[k]];
+  soft_.query[k].assign(&node_world_[node_start_[i]], node_count(i), sh.reach,
+                        settings_.smooth_fraction * sh.model->spacing(), false);
+  soft_query_stale_[k] = 0;
 }
 
 Vec2 World::ring_point_velocity(int i, const ContactPoint& c, bool from) const {
