@@ -258,7 +258,10 @@ void World::detect_contacts() {
 void World::update_contours() {
   StageTimer t(profile_, Stage::update_contours);
   update_soft_contours();
-  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+  // Bodies are independent: each writes its own nodes, box and flags.
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(bodies_.size());
+#pragma omp parallel for schedule(static) if (n > 64)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (soft_of_[i] >= 0) continue;
     const RigidShape& s = shapes_[bodies_.shape[i]];
     node_x_[i] = bodies_.x[i];  // the pose the nodes are placed at, now or on demand

@@ -76,8 +76,11 @@ int World::add_soft_body(int shape, int material, Vec2 x, double theta) {
   return static_cast<int>(bodies_.size() - 1);
 }
 
+// Bodies are independent (each writes its own ring, box and query).
 void World::update_soft_contours() {
-  for (std::size_t k = 0; k < soft_.size(); ++k) {
+  const std::ptrdiff_t ns = static_cast<std::ptrdiff_t>(soft_.size());
+#pragma omp parallel for schedule(static) if (ns > 8)
+  for (std::ptrdiff_t k = 0; k < ns; ++k) {
     const int i = soft_.body[k];
     const SoftShape& sh = soft_shapes_[soft_.shape[k]];
     const int n0 = soft_.node_start[k];
