@@ -4,6 +4,17 @@
 
 namespace sg {
 using geom::Vec2;
+namespace {
+// |f| > limit (limit >= 0), decided as the rounded sqrt would decide it; the
+// square root only when |f|^2 is within 1e-12 of limit^2 (sticking contacts
+// need no square root at all).
+bool exceeds(const Vec2& f, double limit) {
+  const double f2 = f.squaredNorm(), l2 = limit * limit;
+  if (f2 > l2 * (1 + 1e-12)) return true;
+  if (f2 < l2 * (1 - 1e-12)) return false;
+  return std::sqrt(f2) > limit;
+}
+}  // namespace
 
 void pair_forces(const ContactParams& p, double m_eff, double dt, std::vector<ContactPoint>& points, std::vector<TangentSpring>& springs,
                  std::vector<TangentSpring>& scratch, ContactEnergy& energy) {
@@ -54,13 +65,13 @@ void pair_forces(const ContactParams& p, double m_eff, double dt, std::vector<Co
     Vec2 fd = -cn * vn * c.normal - ct * vt;
     Vec2 ft = -kt * xi - ct * vt;
     const double limit = p.mu * std::max(c.fn, 0.0);
-    const double ftn = ft.norm();
     bool sliding = false;
     if (p.mu == 0) {
       ft = Vec2(0, 0);  // frictionless: no tangential spring at all
       xi = Vec2(0, 0);
-    } else if (ftn > limit) {
+    } else if (exceeds(ft, limit)) {
       // Sliding: the spring holds the Coulomb force.
+      const double ftn = ft.norm();
       ft = ftn > 0 ? Vec2(ft * (limit / ftn)) : Vec2(0, 0);
       xi = kt > 0 ? Vec2(-ft / kt) : Vec2(0, 0);
       sliding = true;
@@ -76,7 +87,10 @@ void pair_forces(const ContactParams& p, double m_eff, double dt, std::vector<Co
     scratch.push_back({c.node, c.pass, xi, e_new});
   }
   for (; h < springs.size(); ++h) energy.friction += springs[h].et;
-  springs.swap(scratch);
+  // Copied, not swapped: a swap would hand this pair's buffer to the next
+  // pair, so over the steps every pair's springs would wander through the
+  // heap (the per-pair loop then misses the cache more, depending on layout).
+  springs.assign(scratch.begin(), scratch.end());
 }
 
 }  // namespace sg
