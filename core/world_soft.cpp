@@ -179,7 +179,8 @@ void World::account_contact_work() {
 
 // Bodies are independent: threads take whole batches of bodies (groups of
 // mf::kernel_lanes bodies of one shape, whose forces the kernel computes in
-// one sweep over the shared tables; the rest of each shape one by one). A
+// one sweep over the shared tables; the rest of each shape one padded batch,
+// or one body alone, soft_batches). A
 // body's forces and energy are the same bits in a batch or alone
 // (meshfree/soft_kernel.hpp), so every result is the same for any thread
 // count. An inverted body is reported after the loop, the one with the
