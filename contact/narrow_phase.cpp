@@ -86,7 +86,7 @@ void emit(const BodyGeom& from, const std::vector<RawHit>& hits, std::uint8_t pa
       // The neighbour's own signed depth (< 0: outside), so that U is a
       // function of each node's position alone and the forces are its gradient.
       ShapeHit hb;
-      if (!depth_of(pb, hb)) continue;  // farther than the reach: no share
+      if (!depth_of(nb, pb, hb)) continue;  // farther than the reach: no share
       const double sb = std::min(hb.depth, 0.0);
       const double den = sa - sb;
       out[first + i].area += Lb * sa * sa * (2 * sa - 3 * sb) / (6 * den * den);
@@ -140,13 +140,42 @@ void refresh(NodeList& l, const BodyGeom& from, const BodyGeom& into) {
 void node_pass(const BodyGeom& from, const BodyGeom& into, std::uint8_t pass, double sign, NodeList* list,
                std::vector<RawHit>& hits, std::vector<ContactPoint>& out) {
   hits.clear();
+  // The outside neighbours of penetrating nodes need their signed depth
+  // (emit); the scan already searched the nearest edge for most of them.
+  // Their probes are kept: the one of the node tested before a hit, the one
+  // of a node tested after a hit, and around the wrap from n-1 to 0.
+  thread_local std::vector<std::pair<int, ShapeQuery::Probe>> near;
+  thread_local ShapeQuery::Probe probe[2];
+  near.clear();
+  const int n = from.n_nodes;
+  int slot = 0, prev_k = -1;  // probe[1 - slot]: the last tested node's, if valid
+  probe[1 - slot].valid = false;
   auto test = [&](int k) {
     const Vec2& p = from.nodes[k];
     if (p.x() < into.box.lo.x() || p.x() > into.box.hi.x() || p.y() < into.box.lo.y() ||
         p.y() > into.box.hi.y())
       return;
     ShapeHit s;
-    if (inside_body(into, p, s)) hits.push_back({k, s.depth, p + s.depth * s.normal, s.normal, s.grad, s.edge, s.t});
+    if (into.disk) {
+      if (inside_body(into, p, s)) hits.push_back({k, s.depth, p + s.depth * s.normal, s.normal, s.grad, s.edge, s.t});
+      return;
+    }
+    ShapeQuery::Probe& cur = probe[slot];
+    cur.valid = false;
+    if (into.query->inside(into.to_body(p), s, &cur)) {
+      s.normal = into.to_world_dir(s.normal);
+      hits.push_back({k, s.depth, p + s.depth * s.normal, s.normal, s.grad, s.edge, s.t});
+      const ShapeQuery::Probe& before = probe[1 - slot];
+      if (before.valid && prev_k == (k + n - 1) % n && (near.empty() || near.back().first != prev_k))
+        near.emplace_back(prev_k, before);
+      return;
+    }
+    if (!cur.valid) return;
+    const bool after_hit = !hits.empty() && hits.back().k == (k + n - 1) % n;
+    const bool before_first = !hits.empty() && hits.front().k == (k + 1) % n;
+    if ((after_hit || before_first) && (near.empty() || near.back().first != k)) near.emplace_back(k, cur);
+    prev_k = k;
+    slot = 1 - slot;
   };
   if (list && from.node_radius > 0 && into.node_radius > 0) {
     refresh(*list, from, into);
@@ -154,7 +183,15 @@ void node_pass(const BodyGeom& from, const BodyGeom& into, std::uint8_t pass, do
   } else {
     for (int k = 0; k < from.n_nodes; ++k) test(k);
   }
-  auto depth_of = [&into](const Vec2& q, ShapeHit& s) { return signed_in_body(into, q, s); };
+  auto depth_of = [&into](int k, const Vec2& q, ShapeHit& s) {
+    for (const auto& [kn, pr] : near)
+      if (kn == k) {
+        if (!into.query->signed_depth(pr, s)) return false;
+        s.normal = into.to_world_dir(s.normal);
+        return true;
+      }
+    return signed_in_body(into, q, s);
+  };
   emit(from, hits, pass, sign, 1.0, depth_of, out);
 }
 
@@ -227,7 +264,7 @@ void collide_wall(const BodyGeom& a, const WallGeom& w, const NarrowPhaseSetting
     ContactPoint c;
     if (test(a.nodes[k], 0.0, c)) hits.push_back({k, c.depth, a.nodes[k] + c.depth * w.normal, w.normal});
   }
-  auto depth_of = [&w](const Vec2& q, ShapeHit& s) {
+  auto depth_of = [&w](int, const Vec2& q, ShapeHit& s) {
     s = ShapeHit{-(q - w.a).dot(w.normal), w.normal, 1.0, -1, 0.0};  // solid side behind the wall
     return true;
   };

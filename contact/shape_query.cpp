@@ -122,15 +122,25 @@ bool ShapeQuery::fine_outside(double fx, double fy) const {
   return (fine_outside_[bit / 64] >> (bit % 64)) & 1;
 }
 
-bool ShapeQuery::inside(const Vec2& p, ShapeHit& hit) const {
+bool ShapeQuery::inside(const Vec2& p, ShapeHit& hit, Probe* probe) const {
   const double fx = (p.x() - lo_.x()) / cell_, fy = (p.y() - lo_.y()) / cell_;
   if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return false;
   const std::size_t c = static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx);
   if (cell_outside_[c] || (!fine_outside_.empty() && fine_outside(fx, fy))) return false;
-  Nearest m;
-  if (!nearest(p, c, m) || m.sigma < 0) return false;  // outside: no blending needed
+  Nearest local;
+  Nearest& m = probe ? probe->m : local;
+  if (!nearest(p, c, m)) return false;
+  if (m.sigma < 0) {  // outside: no blending needed now
+    if (probe) probe->p = p, probe->cell = c, probe->valid = true;
+    return false;
+  }
   finish(p, c, m, hit);
   return hit.depth > 0;
+}
+
+bool ShapeQuery::signed_depth(const Probe& probe, ShapeHit& hit) const {
+  finish(probe.p, probe.cell, probe.m, hit);
+  return std::abs(hit.depth) <= reach_;
 }
 
 bool ShapeQuery::signed_depth(const Vec2& p, ShapeHit& hit) const {

@@ -55,14 +55,6 @@ class ShapeQuery {
   // Signed depth of p (body frame); false if p is farther than reach from
   // the outline (then nothing is filled).
   bool signed_depth(const geom::Vec2& p, ShapeHit& hit) const;
-  // True when p is inside by depth > 0. Cells that lie wholly outside the
-  // outline answer at once (most nodes tested by the narrow phase are there).
-  bool inside(const geom::Vec2& p, ShapeHit& hit) const;
-  // False when p is certainly more than margin (<= reach) outside.
-  bool within(const geom::Vec2& p, double margin) const;
-  double reach() const { return reach_; }
-
- private:
   // Listed edges of a cell whose offsets nearest() keeps for finish()'s
   // blend (longer lists are recomputed there).
   static constexpr int kKept = 16;
@@ -74,6 +66,25 @@ class ShapeQuery {
     geom::Vec2 off[kKept];         // [m] nearest point on listed edge k minus p
     double off2[kKept];            // [m^2] its squared length
   };
+  // The distance search inside() did for a point it found outside within
+  // the reach: signed_depth(probe) then needs no second search.
+  struct Probe {
+    geom::Vec2 p{0, 0};
+    std::size_t cell = 0;
+    Nearest m;
+    bool valid = false;
+  };
+  // True when p is inside by depth > 0. Cells that lie wholly outside the
+  // outline answer at once (most nodes tested by the narrow phase are there).
+  // probe (optional): filled (valid) when p is outside within the reach.
+  bool inside(const geom::Vec2& p, ShapeHit& hit, Probe* probe = nullptr) const;
+  // signed_depth(probe.p, hit), the same bits, from a valid probe.
+  bool signed_depth(const Probe& probe, ShapeHit& hit) const;
+  // False when p is certainly more than margin (<= reach) outside.
+  bool within(const geom::Vec2& p, double margin) const;
+  double reach() const { return reach_; }
+
+ private:
   struct Edge {  // edge i -> i+1: start, vector to the end, its squared length
     geom::Vec2 a{0, 0}, ab{0, 0};
     double len2 = 0;

@@ -38,14 +38,15 @@ TEST(ShapeQuery, FineOutsideBitsGiveTheAnswerOfTheDistanceSearch) {
   const ShapeQuery fast(c, 0.005, 1.25e-4, true), plain(c, 0.005, 1.25e-4, false);
   std::mt19937_64 rng(11);
   auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
-  int inside = 0, outside_near = 0;
+  int inside = 0, outside_near = 0, probed = 0;
   for (int k = 0; k < 200000; ++k) {
     // Points within 3 mm of the outline: where the fine bits decide.
     const double t = 2 * 3.14159265358979 * u();
     const double rr = 0.010 + 0.018 * u();
     const Vec2 p(rr * std::cos(t), rr * std::sin(t));
     ShapeHit a, b;
-    const bool in_fast = fast.inside(p, a), in_plain = plain.inside(p, b);
+    ShapeQuery::Probe probe;
+    const bool in_fast = fast.inside(p, a, &probe), in_plain = plain.inside(p, b);
     ASSERT_EQ(in_fast, in_plain) << p.transpose();
     if (in_fast) {
       ++inside;
@@ -54,9 +55,17 @@ TEST(ShapeQuery, FineOutsideBitsGiveTheAnswerOfTheDistanceSearch) {
     } else if (plain.signed_depth(p, b) && b.depth > -0.003) {
       ++outside_near;
     }
+    if (probe.valid) {  // the search inside() kept gives signed_depth's bits
+      ++probed;
+      ShapeHit from_probe, direct;
+      ASSERT_EQ(fast.signed_depth(probe, from_probe), fast.signed_depth(p, direct));
+      EXPECT_TRUE(same_bits(from_probe.depth, direct.depth) && same_bits(from_probe.normal.y(), direct.normal.y()) &&
+                  same_bits(from_probe.grad, direct.grad));
+    }
   }
   EXPECT_GT(inside, 20000);
   EXPECT_GT(outside_near, 20000);
+  EXPECT_GT(probed, 1000);  // outside within 0.2 mm of the outline (the fine bits answer farther out)
 }
 
 struct Body {
