@@ -197,7 +197,7 @@ void World::soft_internal_forces() {
   }
   const std::vector<SoftBatch>& batches = soft_batches_;
   const int nb = static_cast<int>(batches.size());
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (nb > 1)
   for (int t = 0; t < nb; ++t) {
     const SoftBatch& b = batches[t];
     try {
