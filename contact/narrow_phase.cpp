@@ -135,62 +135,86 @@ void refresh(NodeList& l, const BodyGeom& from, const BodyGeom& into) {
   l.valid = true;
 }
 
+// The outside neighbours of penetrating nodes need their signed depth
+// (emit); the scan already searched the nearest edge for most of them. Kept:
+// the probe of the node tested just before a hit, of a node tested just
+// after one, and of node n-1 when node 0 is a hit (the wrap).
+class NeighbourProbes {
+ public:
+  explicit NeighbourProbes(int n) : n_(n) {
+    kept_.clear();
+    probe_[1 - slot_].valid = false;
+  }
+  ShapeQuery::Probe& current() { return probe_[slot_]; }
+  // Node k (tested in increasing order) penetrates.
+  void hit(int k) {
+    const ShapeQuery::Probe& before = probe_[1 - slot_];
+    if (before.valid && prev_ == (k + n_ - 1) % n_) keep(prev_, before);
+  }
+  // Node k is outside with current() valid; hits: those found so far.
+  void outside(int k, const std::vector<RawHit>& hits) {
+    if (!hits.empty() && (hits.back().k == (k + n_ - 1) % n_ || hits.front().k == (k + 1) % n_))
+      keep(k, probe_[slot_]);
+    prev_ = k;
+    slot_ = 1 - slot_;
+  }
+  const ShapeQuery::Probe* find(int k) const {
+    for (const auto& [kn, pr] : kept_)
+      if (kn == k) return &pr;
+    return nullptr;
+  }
+
+ private:
+  void keep(int k, const ShapeQuery::Probe& p) {
+    if (kept_.empty() || kept_.back().first != k) kept_.emplace_back(k, p);
+  }
+  static thread_local std::vector<std::pair<int, ShapeQuery::Probe>> kept_;
+  static thread_local ShapeQuery::Probe probe_[2];  // current and the last outside node's
+  int n_, slot_ = 0, prev_ = -1;
+};
+thread_local std::vector<std::pair<int, ShapeQuery::Probe>> NeighbourProbes::kept_;
+thread_local ShapeQuery::Probe NeighbourProbes::probe_[2];
+
+// Node k of `from` against `into`: appended to hits when it penetrates.
+void test_node(const BodyGeom& from, const BodyGeom& into, int k, NeighbourProbes& probes,
+               std::vector<RawHit>& hits) {
+  const Vec2& p = from.nodes[k];
+  if (p.x() < into.box.lo.x() || p.x() > into.box.hi.x() || p.y() < into.box.lo.y() || p.y() > into.box.hi.y())
+    return;
+  ShapeHit s;
+  if (into.disk) {
+    if (inside_body(into, p, s)) hits.push_back({k, s.depth, p + s.depth * s.normal, s.normal, s.grad, s.edge, s.t});
+    return;
+  }
+  ShapeQuery::Probe& cur = probes.current();
+  cur.valid = false;
+  if (into.query->inside(into.to_body(p), s, &cur)) {
+    s.normal = into.to_world_dir(s.normal);
+    hits.push_back({k, s.depth, p + s.depth * s.normal, s.normal, s.grad, s.edge, s.t});
+    probes.hit(k);
+  } else if (cur.valid) {
+    probes.outside(k, hits);
+  }
+}
+
 // One pass: nodes of `from` against body `into`. sign = +1 when `from` is a.
 // list: the pass's node list, or null (every node is tested).
 void node_pass(const BodyGeom& from, const BodyGeom& into, std::uint8_t pass, double sign, NodeList* list,
                std::vector<RawHit>& hits, std::vector<ContactPoint>& out) {
   hits.clear();
-  // The outside neighbours of penetrating nodes need their signed depth
-  // (emit); the scan already searched the nearest edge for most of them.
-  // Their probes are kept: the one of the node tested before a hit, the one
-  // of a node tested after a hit, and around the wrap from n-1 to 0.
-  thread_local std::vector<std::pair<int, ShapeQuery::Probe>> near;
-  thread_local ShapeQuery::Probe probe[2];
-  near.clear();
-  const int n = from.n_nodes;
-  int slot = 0, prev_k = -1;  // probe[1 - slot]: the last tested node's, if valid
-  probe[1 - slot].valid = false;
-  auto test = [&](int k) {
-    const Vec2& p = from.nodes[k];
-    if (p.x() < into.box.lo.x() || p.x() > into.box.hi.x() || p.y() < into.box.lo.y() ||
-        p.y() > into.box.hi.y())
-      return;
-    ShapeHit s;
-    if (into.disk) {
-      if (inside_body(into, p, s)) hits.push_back({k, s.depth, p + s.depth * s.normal, s.normal, s.grad, s.edge, s.t});
-      return;
-    }
-    ShapeQuery::Probe& cur = probe[slot];
-    cur.valid = false;
-    if (into.query->inside(into.to_body(p), s, &cur)) {
-      s.normal = into.to_world_dir(s.normal);
-      hits.push_back({k, s.depth, p + s.depth * s.normal, s.normal, s.grad, s.edge, s.t});
-      const ShapeQuery::Probe& before = probe[1 - slot];
-      if (before.valid && prev_k == (k + n - 1) % n && (near.empty() || near.back().first != prev_k))
-        near.emplace_back(prev_k, before);
-      return;
-    }
-    if (!cur.valid) return;
-    const bool after_hit = !hits.empty() && hits.back().k == (k + n - 1) % n;
-    const bool before_first = !hits.empty() && hits.front().k == (k + 1) % n;
-    if ((after_hit || before_first) && (near.empty() || near.back().first != k)) near.emplace_back(k, cur);
-    prev_k = k;
-    slot = 1 - slot;
-  };
+  NeighbourProbes probes(from.n_nodes);
   if (list && from.node_radius > 0 && into.node_radius > 0) {
     refresh(*list, from, into);
-    for (const std::int32_t k : list->nodes) test(k);
+    for (const std::int32_t k : list->nodes) test_node(from, into, k, probes, hits);
   } else {
-    for (int k = 0; k < from.n_nodes; ++k) test(k);
+    for (int k = 0; k < from.n_nodes; ++k) test_node(from, into, k, probes, hits);
   }
-  auto depth_of = [&into](int k, const Vec2& q, ShapeHit& s) {
-    for (const auto& [kn, pr] : near)
-      if (kn == k) {
-        if (!into.query->signed_depth(pr, s)) return false;
-        s.normal = into.to_world_dir(s.normal);
-        return true;
-      }
-    return signed_in_body(into, q, s);
+  auto depth_of = [&into, &probes](int k, const Vec2& q, ShapeHit& s) {
+    const ShapeQuery::Probe* pr = probes.find(k);
+    if (!pr) return signed_in_body(into, q, s);
+    if (!into.query->signed_depth(*pr, s)) return false;
+    s.normal = into.to_world_dir(s.normal);
+    return true;
   };
   emit(from, hits, pass, sign, 1.0, depth_of, out);
 }
