@@ -122,10 +122,20 @@ bool ShapeQuery::fine_outside(double fx, double fy) const {
   return (fine_outside_[bit / 64] >> (bit % 64)) & 1;
 }
 
-bool ShapeQuery::inside(const Vec2& p, ShapeHit& hit, Probe* probe) const {
-  const double fx = (p.x() - lo_.x()) / cell_, fy = (p.y() - lo_.y()) / cell_;
+// The grid cell of p, and p in cell units; false when p is off the grid
+// (then farther than the reach from the outline).
+bool ShapeQuery::locate(const Vec2& p, std::size_t& c, double& fx, double& fy) const {
+  fx = (p.x() - lo_.x()) / cell_;
+  fy = (p.y() - lo_.y()) / cell_;
   if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return false;
-  const std::size_t c = static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx);
+  c = static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx);
+  return true;
+}
+
+bool ShapeQuery::inside(const Vec2& p, ShapeHit& hit, Probe* probe) const {
+  std::size_t c;
+  double fx, fy;
+  if (!locate(p, c, fx, fy)) return false;
   if (cell_outside_[c] || (!fine_outside_.empty() && fine_outside(fx, fy))) return false;
   Nearest local;
   Nearest& m = probe ? probe->m : local;
@@ -144,9 +154,9 @@ bool ShapeQuery::signed_depth(const Probe& probe, ShapeHit& hit) const {
 }
 
 bool ShapeQuery::signed_depth(const Vec2& p, ShapeHit& hit) const {
-  const double fx = (p.x() - lo_.x()) / cell_, fy = (p.y() - lo_.y()) / cell_;
-  if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return false;
-  const std::size_t c = static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx);
+  std::size_t c;
+  double fx, fy;
+  if (!locate(p, c, fx, fy)) return false;
   Nearest m;
   if (!nearest(p, c, m)) return false;
   finish(p, c, m, hit);
@@ -154,10 +164,11 @@ bool ShapeQuery::signed_depth(const Vec2& p, ShapeHit& hit) const {
 }
 
 bool ShapeQuery::within(const Vec2& p, double margin) const {
-  const double fx = (p.x() - lo_.x()) / cell_, fy = (p.y() - lo_.y()) / cell_;
-  if (fx < 0 || fy < 0 || fx >= nx_ || fy >= ny_) return false;  // farther than reach
+  std::size_t c;
+  double fx, fy;
+  if (!locate(p, c, fx, fy)) return false;
   Nearest m;
-  if (!nearest(p, static_cast<std::size_t>(fy) * nx_ + static_cast<std::size_t>(fx), m)) return false;
+  if (!nearest(p, c, m)) return false;
   return m.sigma > 0 || m.dmin <= margin;
 }
 

@@ -93,6 +93,7 @@ class ShapeQuery {
   void finish(const geom::Vec2& p, std::size_t cell, const Nearest& m, ShapeHit& hit) const;
   void classify_fine_cells();
   bool fine_outside(double fx, double fy) const;
+  bool locate(const geom::Vec2& p, std::size_t& cell, double& fx, double& fy) const;
 
   // Fine cells per cell side for the outside bits: most nodes a narrow phase
   // tests lie outside within a few mm of the outline, in cells that hold

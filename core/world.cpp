@@ -238,7 +238,7 @@ void World::restore(WorldHistory h) {
   energy_ = h.energy;
   pairs_ = std::move(h.pairs);
   for (PairState& p : pairs_) p.points.clear();
-  mark_disk_nodes_needed();
+  mark_lazy_geometry();
   ref_x_ = std::move(h.ref_x);
   ref_theta_ = std::move(h.ref_theta);
   ref_box_ = std::move(h.ref_box);
@@ -334,7 +334,7 @@ void World::rebuild_candidates() {
     }
   }
   pairs_ = std::move(next);
-  mark_disk_nodes_needed();
+  mark_lazy_geometry();
   // Rings were interpolated in this step's update_contours: a query needed
   // from now on is built from them, as update_contours would have.
   for (std::size_t k = 0; k < soft_.size(); ++k)
@@ -346,10 +346,12 @@ void World::rebuild_candidates() {
   for (const Wall& w : walls_) ref_wall_.push_back(w.a);
 }
 
-// Disks whose nodes the narrow phase reads: those with a polygon or soft
-// candidate partner (placed now if this step's update skipped them). Called
-// whenever the candidate list changes (a rebuild, a restore).
-void World::mark_disk_nodes_needed() {
+// What the narrow phase will read of the geometry kept lazily: the nodes of
+// disks with a polygon or soft candidate partner (placed now if this step's
+// update skipped them), and the outline queries of soft bodies with a body
+// candidate partner. Called whenever the candidate list changes (a rebuild,
+// a restore).
+void World::mark_lazy_geometry() {
   std::fill(disk_nodes_needed_.begin(), disk_nodes_needed_.end(), 0);
   std::fill(soft_query_needed_.begin(), soft_query_needed_.end(), 0);
   for (const PairState& p : pairs_) {

@@ -269,7 +269,7 @@ class World {
   // Rigid body i's contour nodes (and cos/sin) from the pose of the last
   // update_contours; returns their box.
   Aabb place_nodes(int i) const;
-  void mark_disk_nodes_needed();
+  void mark_lazy_geometry();
   bool is_disk(int i) const { return soft_of_[i] < 0 && shapes_[bodies_.shape[i]].disk_radius > 0; }
   void broad_phase();
   void narrow_phase();

@@ -18,12 +18,6 @@ std::string json_string(const std::string& text, const std::string& key) {
   return a == std::string::npos || b == std::string::npos ? "" : text.substr(a + 1, b - a - 1);
 }
 
-std::string fmt(const char* f, double a, double b, double c) {
-  char s[200];
-  std::snprintf(s, sizeof s, f, a, b, c);
-  return s;
-}
-
 void mixture(const std::string& name, const std::string& work, std::vector<Row>& rows) {
   const std::string src = SOFTGRAIN_SOURCE_DIR "/tests/bench/";
   const std::string dep = work + "/" + name + "_deposit", oed = work + "/" + name + "_oedometer";

@@ -51,11 +51,6 @@ std::vector<CsvPore> read_pores(const std::string& path) {
   return v;
 }
 
-std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0, double e = 0) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, f, a, b, c, d, e);
-  return buf;
-}
 }  // namespace
 
 std::vector<Row> pores_rows(const std::string& snapshot, const std::string& work_dir) {

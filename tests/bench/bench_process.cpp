@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -50,6 +51,12 @@ std::string slurp(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+std::string fmt(const char* f, double a, double b, double c, double d, double e) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d, e);
+  return buf;
 }
 
 }  // namespace sg::bench

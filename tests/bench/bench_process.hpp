@@ -21,4 +21,7 @@ double json_value(const std::string& text, const std::string& key, const std::st
 
 std::string slurp(const std::string& path);
 
+// printf-style text of up to five numbers, for the rows' notes.
+std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0, double e = 0);
+
 }  // namespace sg::bench
