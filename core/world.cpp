@@ -218,7 +218,7 @@ void World::step() {
   if (!initialised_) initialise();
   update_contours();
   broad_phase();
-  narrow_phase();
+  narrow_phase(true);
   contact_forces();
   internal_forces();
   integrate();
@@ -251,7 +251,7 @@ void World::detect_contacts() {
   if (!initialised_) initialise();
   update_contours();
   broad_phase();
-  narrow_phase();
+  narrow_phase(false);
 }
 
 // --- 1. update_contours: rigid contours from the poses ----------------------
@@ -407,32 +407,24 @@ BodyGeom World::geom_of(int i) const {
   return g;
 }
 
-void World::narrow_phase() {
+void World::narrow_phase(bool with_forces) {
   StageTimer t(profile_, Stage::narrow_phase);
   NarrowPhaseSettings ns{settings_.disk_contact_length, settings_.hertz_depth};
   double max_depth = 0;
   int points = 0, contacts = 0;
   // Pairs are independent (each writes its own points; the scratch hit lists
   // are thread_local), so any thread count gives the same state, bit for bit.
+  // with_forces: the pair's contact law runs right after its points are
+  // found, by the same thread while they are in its cache (contact_forces,
+  // first sweep); read by another core they cost more than the law itself.
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(pairs_.size());
 #pragma omp parallel for schedule(dynamic, 32) reduction(max : max_depth) reduction(+ : points, contacts)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     PairState& p = pairs_[k];
-    p.points.clear();
-    if (p.id.b >= 0) {
-      // Most candidates are apart: test the boxes before assembling geometry;
-      // two disks need only centres and radii (analytic contact).
-      if (!boxes_[p.id.a].overlaps(boxes_[p.id.b])) continue;
-      const bool disks = is_disk(p.id.a) && is_disk(p.id.b);
-      collide_bodies(disks ? disk_geom(p.id.a) : geom_of(p.id.a), disks ? disk_geom(p.id.b) : geom_of(p.id.b), ns,
-                     p.points, &p.lists);
-      if (!p.points.empty()) ++contacts;
-    } else {
-      const Wall& w = walls_[-(p.id.b + 1)];
-      collide_wall(geom_of(p.id.a), WallGeom{w.a, w.b, w.normal, wall_reach_}, ns, p.points);
-    }
+    if (collide_pair(p, ns)) ++contacts;
     points += static_cast<int>(p.points.size());
     for (const ContactPoint& c : p.points) max_depth = std::max(max_depth, c.depth);
+    if (with_forces) pair_contact_forces(p);
   }
   stats_.max_depth = max_depth;
   // The Hertz tangent grows with depth: the stable step holds only down to
@@ -446,9 +438,51 @@ void World::narrow_phase() {
   stats_.body_contacts = contacts;
 }
 
+// The pair's contact points of this step; true for two bodies in contact.
+bool World::collide_pair(PairState& p, const NarrowPhaseSettings& ns) {
+  p.points.clear();
+  if (p.id.b < 0) {
+    const Wall& w = walls_[-(p.id.b + 1)];
+    collide_wall(geom_of(p.id.a), WallGeom{w.a, w.b, w.normal, wall_reach_}, ns, p.points);
+    return false;
+  }
+  // Most candidates are apart: test the boxes before assembling geometry;
+  // two disks need only centres and radii (analytic contact).
+  if (!boxes_[p.id.a].overlaps(boxes_[p.id.b])) return false;
+  const bool disks = is_disk(p.id.a) && is_disk(p.id.b);
+  collide_bodies(disks ? disk_geom(p.id.a) : geom_of(p.id.a), disks ? disk_geom(p.id.b) : geom_of(p.id.b), ns, p.points,
+                 &p.lists);
+  return !p.points.empty();
+}
+
 // --- 4. contact_forces: penalty, friction, damping; energy terms ------------
+// Two sweeps. The first computes every pair's point forces, springs and
+// energy terms (pair_contact_forces); pairs are independent (each writes
+// only its own state), so it runs in parallel, inside the narrow phase's
+// loop. The second, here, adds the forces to bodies and walls in pair order,
+// and the energy terms pair by pair: the sums then have the same order, and
+// the same bits, for any thread count.
 void World::contact_forces() {
   StageTimer t(profile_, Stage::contact_forces);
+  clear_loads();
+  ContactEnergy e;
+  for (const PairState& p : pairs_) {
+    if (p.points.empty() && !p.rolling) {
+      e.friction += p.energy.friction;  // a released spring's energy
+      continue;
+    }
+    apply_pair_forces(p);
+    e.normal += p.energy.normal;
+    e.tangential += p.energy.tangential;
+    e.rolling += p.energy.rolling;
+    e.friction += p.energy.friction;
+  }
+  energy_.stored = e.normal + e.tangential + e.rolling;
+  energy_.friction += e.friction;  // dissipated work: account_contact_work
+}
+
+// Zero forces on bodies, soft rings and walls; add the body loads.
+void World::clear_loads() {
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     bodies_.f[i] = Vec2(0, 0);
     bodies_.torque[i] = 0;
@@ -462,46 +496,61 @@ void World::contact_forces() {
     l.v_old = bodies_.v[l.body];
     l.w_old = bodies_.omega[l.body];
   }
-  ContactEnergy e;
-  for (PairState& p : pairs_) {
-    if (p.points.empty() && p.springs.empty()) continue;
-    const int a = p.id.a;
-    const bool wall = p.id.b < 0;
-    const int b = wall ? -(p.id.b + 1) : p.id.b;
-    // Pass 0 points are a's nodes in b, pass 1 points b's nodes in a.
-    for (ContactPoint& c : p.points) {
-      c.vrel = point_velocity(a, c, c.pass == 0);
-      if (wall)
-        c.vrel -= walls_[b].velocity;
-      else
-        c.vrel -= point_velocity(b, c, c.pass == 1);
-    }
-    const double ma = contact_mass(a, p.points, 0);
-    const double mb = wall ? 0.0 : contact_mass(b, p.points, 1);
-    const double m_eff = wall ? ma : ma * mb / (ma + mb);
-    const int mat_b = wall ? walls_[b].material : bodies_.material[b];
-    const ContactParams& cp = contact(bodies_.material[a], mat_b);
-    // The rolling spring (if any) rides last in the history (pass 2); the
-    // tangential law sees only its own springs.
-    const bool had_roll = !p.springs.empty() && p.springs.back().pass == 2;
-    TangentSpring roll{-1, 2, Vec2(0, 0), 0};
-    if (had_roll) roll = p.springs.back(), p.springs.pop_back();
-    pair_forces(cp, m_eff, dt_, p.points, p.springs, scratch_, e);
-    p.rolling = false;
-    if (cp.rolling_mu > 0 || had_roll) rolling_resistance(p, cp, had_roll ? &roll : nullptr, e);
-    for (const ContactPoint& c : p.points) {
-      const Vec2 F = c.fn * c.normal + c.ft;
-      apply_point_force(a, c, c.pass == 0, F);
-      if (wall) {
-        walls_[b].force -= F;
-        energy_.wall_work += F.dot(walls_[b].velocity) * dt_;
-      } else {
-        apply_point_force(b, c, c.pass == 1, -F);
-      }
+}
+
+// Forces, springs, rolling moment and energy terms of one pair; writes only
+// the pair (the scratch springs are per thread).
+void World::pair_contact_forces(PairState& p) const {
+  p.energy = ContactEnergy{};
+  p.rolling = false;
+  if (p.points.empty() && p.springs.empty()) return;
+  const int a = p.id.a;
+  const bool wall = p.id.b < 0;
+  const int b = wall ? -(p.id.b + 1) : p.id.b;
+  // Pass 0 points are a's nodes in b, pass 1 points b's nodes in a.
+  for (ContactPoint& c : p.points) {
+    c.vrel = point_velocity(a, c, c.pass == 0);
+    if (wall)
+      c.vrel -= walls_[b].velocity;
+    else
+      c.vrel -= point_velocity(b, c, c.pass == 1);
+  }
+  const double ma = contact_mass(a, p.points, 0);
+  const double mb = wall ? 0.0 : contact_mass(b, p.points, 1);
+  const double m_eff = wall ? ma : ma * mb / (ma + mb);
+  const int mat_b = wall ? walls_[b].material : bodies_.material[b];
+  const ContactParams& cp = contact(bodies_.material[a], mat_b);
+  // The rolling spring (if any) rides last in the history (pass 2); the
+  // tangential law sees only its own springs.
+  const bool had_roll = !p.springs.empty() && p.springs.back().pass == 2;
+  TangentSpring roll{-1, 2, Vec2(0, 0), 0};
+  if (had_roll) roll = p.springs.back(), p.springs.pop_back();
+  thread_local std::vector<TangentSpring> scratch;
+  pair_forces(cp, m_eff, dt_, p.points, p.springs, scratch, p.energy);
+  if (cp.rolling_mu > 0 || had_roll) rolling_resistance(p, cp, had_roll ? &roll : nullptr, p.energy);
+}
+
+// Adds one pair's rolling moment and point forces to its bodies (and wall),
+// in the order the serial sweep always used: moment first, then the points.
+void World::apply_pair_forces(const PairState& p) {
+  const int a = p.id.a;
+  const bool wall = p.id.b < 0;
+  const int b = wall ? -(p.id.b + 1) : p.id.b;
+  if (p.rolling) {
+    const double M = p.roll_spring + p.roll_dashpot;
+    bodies_.torque[a] += M;
+    if (!wall) bodies_.torque[b] -= M;
+  }
+  for (const ContactPoint& c : p.points) {
+    const Vec2 F = c.fn * c.normal + c.ft;
+    apply_point_force(a, c, c.pass == 0, F);
+    if (wall) {
+      walls_[b].force -= F;
+      energy_.wall_work += F.dot(walls_[b].velocity) * dt_;
+    } else {
+      apply_point_force(b, c, c.pass == 1, -F);
     }
   }
-  energy_.stored = e.normal + e.tangential + e.rolling;
-  energy_.friction += e.friction;  // dissipated work: account_contact_work
 }
 
 // --- 5. internal_forces: EFG soft bodies (world_soft.cpp) -----------------

@@ -116,6 +116,7 @@ struct PairState {
   bool rolling = false;
   double roll_spring = 0, roll_dashpot = 0;  // [N m/m]
   double roll_omega = 0;                     // [rad/s] omega_a - omega_b at v_{n-1/2}
+  ContactEnergy energy;                      // this step's terms (World::pair_contact_forces)
 };
 
 // An external force and torque on a rigid body, applied every step (tests
@@ -272,8 +273,12 @@ class World {
   void mark_lazy_geometry();
   bool is_disk(int i) const { return soft_of_[i] < 0 && shapes_[bodies_.shape[i]].disk_radius > 0; }
   void broad_phase();
-  void narrow_phase();
+  void narrow_phase(bool with_forces);
+  bool collide_pair(PairState& p, const NarrowPhaseSettings& ns);
   void contact_forces();
+  void clear_loads();
+  void pair_contact_forces(PairState& p) const;
+  void apply_pair_forces(const PairState& p);
   void internal_forces();
   void integrate();
   void control();
@@ -318,7 +323,7 @@ class World {
     bodies_.torque[body] += r.x() * F.y() - r.y() * F.x();
   }
   void ring_apply_force(int body, const ContactPoint& c, bool from, const Vec2& F);
-  void rolling_resistance(PairState& p, const ContactParams& cp, const TangentSpring* old, ContactEnergy& e);
+  void rolling_resistance(PairState& p, const ContactParams& cp, const TangentSpring* old, ContactEnergy& e) const;
   void rolling_and_load_work(double& damping, double& friction);
   double disk_rolling_w2(int body, double kt_len) const;
   double contact_mass(int body, const std::vector<ContactPoint>& pts, int own_pass) const {
@@ -333,7 +338,6 @@ class World {
   Bodies bodies_;
   std::vector<Wall> walls_;
   std::vector<PairState> pairs_;
-  std::vector<TangentSpring> scratch_;
   std::vector<BodyLoad> loads_;
   // Contours and boxes, refreshed by update_contours.
   std::vector<int> node_start_{0};

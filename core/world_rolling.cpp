@@ -15,7 +15,9 @@
 
 namespace sg {
 
-void World::rolling_resistance(PairState& p, const ContactParams& cp, const TangentSpring* old, ContactEnergy& e) {
+// Sets the pair's rolling moment (added to the bodies by apply_pair_forces)
+// and its spring; writes only the pair.
+void World::rolling_resistance(PairState& p, const ContactParams& cp, const TangentSpring* old, ContactEnergy& e) const {
   const int a = p.id.a;
   const bool wall = p.id.b < 0;
   // Disk radius, 0 for a polygon or a wall, -1 for a soft grain.
@@ -41,9 +43,6 @@ void World::rolling_resistance(PairState& p, const ContactParams& cp, const Tang
   const RollingResult r = rolling_moment(in, theta, energy);
   e.friction -= energy - (old ? old->et : 0.0);  // friction = -(work of M_s) - (change of spring energy)
   e.rolling += energy;
-  const double M = r.spring + r.dashpot;
-  bodies_.torque[a] += M;
-  if (!wall) bodies_.torque[p.id.b] -= M;
   p.rolling = true;
   p.roll_spring = r.spring;
   p.roll_dashpot = r.dashpot;
