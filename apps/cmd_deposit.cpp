@@ -47,6 +47,14 @@ int run_deposit() {
               r.void_ratio.hull, r.void_ratio.window, r.coordination.z, r.max_depth,
               100 * r.max_depth / c.diameter);
   std::printf("  energy balance residual %.3f%% of the gravitational energy released\n", 100 * r.energy_residual);
+  std::printf("  step stability ratio %.3f at the end, %.3f at most (t = %.3f s)\n", r.stability_ratio,
+              r.max_stability_ratio, r.max_stability_time);
+  if (r.max_stability_ratio > 1)
+    std::fprintf(stderr,
+                 "warning: the time step was beyond the linear stability limit of the contact dashpots (ratio %.2f > 1 "
+                 "at t = %.3f s): some grains oscillate with period 2 dt, which keeps the unbalanced force up; "
+                 "a smaller time.safety removes it (docs/design.md, \"Stable step\")\n",
+                 r.max_stability_ratio, r.max_stability_time);
   if (args.plot)
     write_png(deposition_figure(o.out_dir + "/timeseries.csv", c.kinetic_ratio), o.out_dir + "/timeseries.png", true);
   std::printf("results in %s/ (summary.json, timeseries.csv, final.h5, snapshots/%s)\n", o.out_dir.c_str(),

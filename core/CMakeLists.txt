@@ -10,7 +10,7 @@ add_library(softgrain_core
   h5io.cpp checkpoint.cpp
   blowup.cpp signals.cpp
   run_output.cpp
-  state_hash.cpp
+  state_hash.cpp step_stability.cpp
 )
 target_include_directories(softgrain_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(softgrain_core

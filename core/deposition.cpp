@@ -9,6 +9,7 @@
 #include "core/signals.hpp"
 #include "core/snapshot.hpp"
 #include "core/state_hash.hpp"
+#include "core/step_stability.hpp"
 #include "core/vtk_output.hpp"
 #include "geometry/shape_io.hpp"
 
@@ -346,10 +347,10 @@ Monitor equilibrium_measures(const World& w, double scale) {
 std::string timeseries_header() {
   return "time_s,step,kinetic_J,gravity_J,stored_J,elastic_J,damping_J,friction_J,wall_work_J,"
          "energy_residual_J,kinetic_ratio,unbalanced_ratio,contacts,z,max_depth_m,void_ratio_hull" +
-         micro_csv_header() + "\n";
+         micro_csv_header() + ",stability_ratio\n";
 }
 
-std::string timeseries_row(const World& w, const Monitor& m, double d) {
+std::string timeseries_row(const World& w, const Monitor& m, double d, double stability) {
   const EnergyBalance& e = w.energy();
   const Coordination z = coordination(w);
   const VoidRatio vr = void_ratio(w, d);
@@ -358,7 +359,7 @@ std::string timeseries_row(const World& w, const Monitor& m, double d) {
   o << w.time() << ',' << w.step_count() << ',' << e.kinetic << ',' << e.gravity << ',' << e.stored
     << ',' << e.elastic << ',' << e.damping << ',' << e.friction << ',' << e.wall_work << ',' << e.residual() << ','
     << m.ke_ratio << ',' << m.ufr << ',' << z.contacts << ',' << z.z << ',' << w.stats().max_depth
-    << ',' << vr.hull << micro_csv_row(micromechanics(contact_network(w))) << '\n';
+    << ',' << vr.hull << micro_csv_row(micromechanics(contact_network(w))) << ',' << stability << '\n';
   return o.str();
 }
 
@@ -402,6 +403,7 @@ struct Progress {
   double max_depth_run = 0;  // [m]
   int snaps = 0;             // snapshots written
   bool equilibrium = false;
+  double max_stability = 0, max_stability_time = 0;  // [-], [s] largest step_stability ratio recorded
   double wall_seconds = 0;   // [s] wall clock of the earlier sessions
   std::string series;        // timeseries.csv so far
 };
@@ -415,7 +417,8 @@ ProtocolState to_state(const Progress& p, const std::string& config) {
               {"next_snapshot_time", p.next_snap}, {"next_checkpoint_time", p.next_checkpoint},
               {"gravity_energy_step1", p.g_start}, {"max_depth_run", p.max_depth_run},
               {"snapshots", p.snaps}, {"equilibrium", p.equilibrium ? 1.0 : 0.0},
-              {"wall_seconds", p.wall_seconds}};
+              {"wall_seconds", p.wall_seconds}, {"max_stability_ratio", p.max_stability},
+              {"max_stability_time", p.max_stability_time}};
   return s;
 }
 
@@ -433,6 +436,12 @@ Progress from_state(const ProtocolState& s, const std::string& file) {
     p.snaps = static_cast<int>(snaps);
     p.equilibrium = s.value("equilibrium") != 0;
     p.wall_seconds = s.value("wall_seconds");
+    const bool stability = std::any_of(s.values.begin(), s.values.end(),
+                                       [](const auto& v) { return v.first == "max_stability_ratio"; });
+    if (stability) {  // absent in checkpoints written before it existed
+      p.max_stability = s.value("max_stability_ratio");
+      p.max_stability_time = s.value("max_stability_time");
+    }
   } catch (const std::out_of_range& e) {
     input_error(file, "protocol", e.what());
   }
@@ -503,13 +512,19 @@ void write_summary(const Session& s, const DepositionResult& r, double released)
   Json z;
   z.num("z", r.coordination.z).integer("contacts", r.coordination.contacts)
       .integer("rattlers", r.coordination.rattlers).str("definition", "Z = 2 Nc / Np, Nc = body pairs in contact");
+  Json st;
+  st.num("final", r.stability_ratio).num("max", r.max_stability_ratio).num("max_time_s", r.max_stability_time)
+      .str("definition", "largest eigenvalue of M^-1/2 (dt/2 C + dt^2/4 K) M^-1/2 of the rigid grains' contacts, "
+                         "at every timeseries row (core/step_stability.hpp)")
+      .str("meaning", "<= 1: the step is linearly stable for the contact network of that moment; > 1: some grains "
+                      "oscillate with period 2 dt (lower time.safety)");
   Json sum;
   sum.str("command", "deposit").str("softgrain_version", SOFTGRAIN_VERSION).str("config", c.source)
       .integer("seed", static_cast<std::int64_t>(c.seed)).integer("grains", c.count)
       .num("dt_s", w.dt()).num("dt_stable_bound_s", w.stable_dt_bound()).num("dt_safety", c.dt_safety)
       .integer("steps", r.steps).num("simulated_time_s", r.time).num("wall_clock_s", r.wall_seconds)
       .num("steps_per_second", r.steps / r.wall_seconds)
-      .obj("equilibrium", eq).obj("void_ratio", vr).obj("coordination", z)
+      .obj("equilibrium", eq).obj("step_stability", st).obj("void_ratio", vr).obj("coordination", z)
       .num("max_penetration_m", r.max_depth).num("max_penetration_over_d", r.max_depth / d)
       .num("max_penetration_during_run_m", r.max_depth_run)
       .integer("grains_outside_box", r.outside).obj("energy", energy_json(w, released))
@@ -524,6 +539,14 @@ void snapshot(Session& s, Progress& p) {
   if (s.vtk) s.vtk->add(path);
 }
 
+// One timeseries row, with the step's linear stability ratio (core/step_stability.hpp).
+double record_row(const World& w, const Monitor& m, double d, Progress& pr) {
+  const double st = step_stability(w).ratio;
+  if (st > pr.max_stability) pr.max_stability = st, pr.max_stability_time = w.time();
+  pr.series += timeseries_row(w, m, d, st);
+  return st;
+}
+
 DepositionResult finish(Session& s, Progress& pr, const Monitor& m) {
   World& w = s.w;
   const DepositionConfig& c = s.c;
@@ -531,7 +554,9 @@ DepositionResult finish(Session& s, Progress& pr, const Monitor& m) {
   const double d = c.diameter;
   DepositionResult r;
   r.equilibrium = pr.equilibrium;
-  pr.series += timeseries_row(w, m, d);
+  r.stability_ratio = record_row(w, m, d, pr);
+  r.max_stability_ratio = pr.max_stability;
+  r.max_stability_time = pr.max_stability_time;
   snapshot(s, pr);
   write_snapshot(w, dir.file("final.h5"));
   save_checkpoint(s, pr);  // a longer run.max_time can continue from here
@@ -585,7 +610,7 @@ DepositionResult run_loop(Session& s, Progress pr) {
     StageTimer rec(w.profile(), Stage::record);
     m = equilibrium_measures(w, ke_scale);
     if (w.time() >= pr.next_out) {
-      pr.series += timeseries_row(w, m, d);
+      record_row(w, m, d, pr);
       pr.next_out += c.output_interval;
     }
     if (c.snapshot_interval > 0 && w.time() >= pr.next_snap) {

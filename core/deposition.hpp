@@ -105,6 +105,9 @@ struct DepositionResult {
   double energy_residual = 0; // [-] |residual| / gravitational energy released
   std::uint64_t hash = 0;
   int outside = 0;            // grains outside the box at the end
+  // Linear stability ratio of the step (core/step_stability.hpp): at the end,
+  // and the largest at a timeseries row, with its time [s].
+  double stability_ratio = 0, max_stability_ratio = 0, max_stability_time = 0;
 };
 
 struct RunOptions {
