@@ -73,6 +73,8 @@ void emit(const BodyGeom& from, const std::vector<RawHit>& hits, std::uint8_t pa
       const double sb = hits[ni].depth;
       out[first + i].area += L * (2 * sa + sb) / 6;
       out[first + ni].area += L * (sa + 2 * sb) / 6;
+      out[first + i].length += L / 2;  // d area / d approach (see below)
+      out[first + ni].length += L / 2;
       out[first + i].energy += L * (sa * sa + sa * sb + sb * sb) / 12;
       out[first + ni].energy += L * (sa * sa + sa * sb + sb * sb) / 12;
     }
@@ -90,6 +92,7 @@ void emit(const BodyGeom& from, const std::vector<RawHit>& hits, std::uint8_t pa
       const double sb = std::min(hb.depth, 0.0);
       const double den = sa - sb;
       out[first + i].area += Lb * sa * sa * (2 * sa - 3 * sb) / (6 * den * den);
+      out[first + i].length += Lb * sa * (sa - 2 * sb) / (2 * den * den);
       out[first + i].energy += Lb * sa * sa * sa / (6 * den);
       ContactPoint c;
       c.node = nb;
@@ -102,11 +105,14 @@ void emit(const BodyGeom& from, const std::vector<RawHit>& hits, std::uint8_t pa
       outside.push_back(c);
     }
   }
-  for (int i = 0; i < m; ++i) {
-    ContactPoint& c = out[first + i];
-    c.length = c.area / c.depth;
-    c.area *= hits[i].grad;  // force = k_n * area * normal = -dU/dp exactly
-  }
+  // length: the tangent of the node's share, d area / d delta when every
+  // depth grows by delta (the pair's normal stiffness is k_n sum length).
+  // It is at most half of each adjacent segment, so a pass never counts more
+  // than the contour. (The secant area / depth is not: a node that has just
+  // entered next to a deep neighbour takes L (2 sa + sb) / 6 of area with a
+  // depth sa -> 0, and area / depth grew without bound, 90 m for a 2.5 mm
+  // segment, with the tangential spring and the pair's dashpot built on it.)
+  for (int i = 0; i < m; ++i) out[first + i].area *= hits[i].grad;  // force = k_n * area * normal = -dU/dp exactly
   out.insert(out.end(), outside.begin(), outside.end());
 }
 

@@ -70,8 +70,9 @@ struct ContactPoint {
   double depth = 0;             // [m] penetration >= 0 (0: outside neighbour)
   double area = 0;              // [m^2] dU/ds / k_n: elastic normal force = k_n * area
   double energy = 0;            // [m^3] U / k_n assigned to this point
-  double length = 0;            // [m] effective tributary length (area / depth):
-                                //     tangential stiffness k_t * length, damping share
+  double length = 0;            // [m] effective tributary length, d area / d depth (a
+                                //     node's tangent share): tangential stiffness
+                                //     k_t * length, damping share
   double stiff = 1;             // [-] tangent normal stiffness / (k_n length): 1 for the
                                 //     linear law, 3/2 sqrt(d / d_ref) for Hertz (dashpot)
   std::int32_t edge = -1;       // outline edge of the other body nearest to the node

@@ -140,7 +140,7 @@ TEST(PermeabilityCli, OedometerRecordsItOnTheFirstAndLastRows) {
       "[equilibrium]\nkinetic_ratio = 1e-4\nunbalanced_ratio = 0.05\n");
   ASSERT_EQ(sg::test::run_cli("deposit " + cfg + " -o " + pack + " -q").code, 0);
   const std::string oed = sg::test::write_temp_file("softgrain_permeability_cli", "oed.toml",
-                                                    "[stop]\nmax_strain = 0.01\n[record]\noutput_interval = 0.02\n");
+                                                    "[stop]\nmax_strain = 0.01\n[record]\noutput_interval = 0.005\n");
   const std::string out = tmp("oed");
   fs::remove_all(out);
   const sg::test::CliResult r = sg::test::run_cli("oedometer " + oed + " --packing " + pack + " -o " + out + " -q");

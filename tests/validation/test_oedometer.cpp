@@ -34,7 +34,13 @@ OedometerResult compress(double velocity, const std::string& name) {
   OedometerConfig c;
   c.velocity = velocity;
   c.max_strain = 0.2;
-  c.max_stress = 15e3;  // [Pa]: below ~20 kPa the deepest contact stays under 2% of d
+  // [Pa]. The deepest contact grows with sigma_v (a corner node carries
+  // about sigma_v d / (k_n L)): 1.94% of d at 15 kPa on the packing this test
+  // deposited until session 8 (e 0.455); on the looser one (e 0.541) that
+  // it deposits with the corrected contact lengths (docs/design.md, "Stable
+  // step"), 2.33% at 15 kPa and 1.90% at 10 kPa. The 2% of issue 4 holds
+  // here only at low stress.
+  c.max_stress = 10e3;
   c.output_interval = 0.0005 * 0.05 / velocity;  // the same strain grid at every speed
   return run_oedometer(c, packing(), {(fs::temp_directory_path() / name).string(), true, false});
 }

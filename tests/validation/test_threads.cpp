@@ -32,7 +32,9 @@ Outcome settle(int threads) {
   p.rolling_damping = 0.3;
   World w = test::make_world(p, {0, -9.81});
   test::add_box(w, 0.6, 0.735);
-  w.walls().back().velocity = Vec2(0, -0.3);  // the lid comes down: wall work
+  // The lid comes down at 0.5 m/s from 9 mm above the top row and catches
+  // it in free fall after about 0.023 s: wall work, whatever the packing does.
+  w.walls().back().velocity = Vec2(0, -0.5);
   const int sq = w.add_polygon_shape("sq", test::square(0.03));
   const int pent = w.add_polygon_shape("pent", geom::circle_polygon(0.017, 5));
   const int disk = w.add_disk_shape(0.015);
