@@ -326,18 +326,19 @@ double signature_score(const Mechanism& m, const Fit& base, const std::vector<co
   return sxy * sxy / (sxx * syy);
 }
 
-// A coarse scan of the mechanism's parameter (quarter points of its range)
-// with the baseline's parameters at their optimum: the start of the
-// extension's simplex, so a rugged objective does not trap it near "off".
-double scan_mechanism(Evaluator& ev, const std::vector<FreeParam>& params, const ParamSet& fixed, const std::vector<double>& u_base,
-                      const std::vector<const Series*>& cal, bool quiet) {
+// A coarse scan of the mechanism's parameter (index j of params; quarter
+// points of its range) with the others at the baseline's optimum u: the
+// start of the extension's simplex, so a rugged objective does not trap it
+// near "off".
+double scan_mechanism(Evaluator& ev, const std::vector<FreeParam>& params, const ParamSet& fixed, std::vector<double> u,
+                      std::size_t j, const std::vector<const Series*>& cal, bool quiet) {
   double best_u = 0.5, best_f = std::numeric_limits<double>::infinity();
   for (double um : {0.125, 0.375, 0.625, 0.875}) {
+    u[j] = um;
     std::vector<double> v;
-    for (std::size_t i = 0; i < u_base.size(); ++i) v.push_back(params[i].value(u_base[i]));
-    v.push_back(params.back().value(um));
+    for (std::size_t i = 0; i < params.size(); ++i) v.push_back(params[i].value(u[i]));
     const double f = sse(ev.evaluate(ev.params(params, fixed, v), cal, false), cal);
-    if (!quiet) std::fprintf(stderr, "diagnose: scan %s = %.4g  SSE %.4g\n", params.back().key.c_str(), v.back(), f);
+    if (!quiet) std::fprintf(stderr, "diagnose: scan %s = %.4g  SSE %.4g\n", params[j].key.c_str(), v[j], f);
     if (f < best_f) best_f = f, best_u = um;
   }
   return best_u;
@@ -411,13 +412,25 @@ Diagnosis run_diagnosis(const Dataset& data, const DiagnoseModel& model, const s
     if (tested >= model.test_top || !c.note.empty()) continue;
     const std::vector<Mechanism> mechanisms = candidate_mechanisms();
     const Mechanism m = *std::find_if(mechanisms.begin(), mechanisms.end(), [&](const Mechanism& k) { return k.name == c.name; });
+    // The mechanism's parameter: added, or in place of the free parameter
+    // of the same key (index j).
     std::vector<FreeParam> params = model.free;
-    params.push_back(m.param);
     std::vector<double> u;
     for (std::size_t i = 0; i < model.free.size(); ++i) u.push_back(model.free[i].unit(dg.baseline.values[i]));
-    std::vector<double> off = u;  // the baseline's optimum: the mechanism at the model config's value (or its low bound)
-    off.push_back(m.param.unit(base_value(model.spec, m.param)));
-    u.push_back(scan_mechanism(ev, params, m.fixed, u, cal, ev.quiet()));
+    std::size_t j = 0;
+    while (j < params.size() && params[j].key != m.param.key) ++j;
+    std::vector<double> off;  // the baseline's optimum: the mechanism at the model config's value (or its low bound)
+    if (j < params.size()) {
+      params[j] = m.param;
+      off = u;
+      off[j] = m.param.unit(dg.baseline.values[j]);
+    } else {
+      params.push_back(m.param);
+      off = u;
+      off.push_back(m.param.unit(base_value(model.spec, m.param)));
+      u.push_back(0.5);
+    }
+    u[j] = scan_mechanism(ev, params, m.fixed, u, j, cal, ev.quiet());
     c.fit = calibrate(ev, m.name, params, m.fixed, u, off, cal, held, all, model.max_evaluations);
     c.tested = true;
     c.gain = dg.baseline.rmse_held > 0 ? 1 - c.fit.rmse_held / dg.baseline.rmse_held : 0;

@@ -38,6 +38,7 @@ FreeParam param(std::string key, double lo, double hi, bool log) {
 std::vector<Mechanism> candidate_mechanisms() {
   ParamSet hertz, visco, soft;
   hertz.strings.push_back({"contact.law", "hertz"});
+  hertz.numbers.push_back({"contact.hertz_depth", kHertzDepth});
   visco.numbers.push_back({"grains.soft.maxwell_ratio", 0.5});
   soft.rubber = "soft";
   return {
@@ -46,8 +47,11 @@ std::vector<Mechanism> candidate_mechanisms() {
                 Signature::wall_height, param("contact.wall.mu", 0.0, 0.6, false), {}, false),
       mechanism("rolling_resistance", "rolling resistance of disc contacts (the shape proxy of angular grains): looser packings",
                 Signature::offset, param("contact.rolling_mu", 0.0, 0.5, false), {}, false),
+      // Only k_n / sqrt(d_ref) is identifiable (f_n = k_n L d sqrt(d / d_ref)):
+      // d_ref is held at 1 mm and k_n, the secant stiffness there, is the
+      // parameter, in place of the baseline's linear k_n if that is free.
       mechanism("hertz_contact", "nonlinear (Hertz-type, stiffening) normal contact between rigid grains", Signature::curvature,
-                param("contact.hertz_depth", 1e-6, 1e-2, true), hertz, false),
+                param("contact.kn", 1e6, 1e9, true), hertz, false),
       mechanism("rubber_viscosity", "rate-dependent (viscoelastic) rubber: a Maxwell branch on the Neo-Hookean rubber grains",
                 Signature::rate, param("grains.soft.maxwell_time", 1e-3, 1.0, true), visco, true),
       mechanism("deformable_rubber",

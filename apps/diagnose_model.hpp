@@ -37,7 +37,13 @@ struct Mechanism {
   bool needs_rubber = false;  // needs rubber grains in the dataset
 };
 
-// The five mechanisms of docs/model_options.md.
+// d_ref of the Hertz candidate [m]: its parameter is k_n, the secant
+// stiffness at this depth (f_n = k_n L d sqrt(d / d_ref)).
+constexpr double kHertzDepth = 1e-3;
+
+// The five mechanisms of docs/model_options.md. A mechanism whose parameter
+// is also a free parameter of the baseline (Hertz: contact.kn) takes that
+// parameter's place in the extension instead of adding one.
 std::vector<Mechanism> candidate_mechanisms();
 
 struct DiagnoseModel {

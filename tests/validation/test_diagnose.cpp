@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -91,7 +92,7 @@ TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
   const CliResult r = diagnose(dir, manifest, "\"wall_friction\"");
   ASSERT_EQ(r.code, 0);
   const std::string report = read_text(dir + "/out/report.json");
-  std::printf("[null] gain of the wall-friction extension %.1f%%\n", 100 * json_number(report, "\"wall_friction\"", "gain_held_out"));
+  std::printf("[null] gain of the wall-friction extension %.1f%%\n", 100 * json_number(report, "\"wall_friction\": {", "gain_held_out"));
   EXPECT_EQ(named_cause(report), "");
   EXPECT_NE(read_text(dir + "/out/report.md").find("no discrepancy found"), std::string::npos);
 }
@@ -116,10 +117,67 @@ TEST(Diagnose, DISABLED_FindsHiddenWallFriction) {
   ASSERT_EQ(r.code, 0);
   const std::string report = read_text(dir + "/out/report.json");
   const double got = json_number(report, "\"extended\"", "contact.wall.mu");
-  const double gain = json_number(report, "\"wall_friction\"", "gain_held_out");
+  const double gain = json_number(report, "\"wall_friction\": {", "gain_held_out");
   std::printf("[wall friction] hidden mu_w %.4f, recovered %.4f (%+.1f%%), held-out gain %.1f%%\n", hidden, got,
               100 * (got / hidden - 1), 100 * gain);
   EXPECT_EQ(named_cause(report), "wall_friction");
+  EXPECT_GE(gain, 0.5);
+  EXPECT_NEAR(got / hidden, 1.0, 0.3);
+}
+
+
+// Hidden Hertz contacts. The truth: f_n = k_n L d sqrt(d / 1 mm) with k_n
+// (the secant stiffness at 1 mm) drawn in [1e7, 6e7] Pa/m; the baseline is
+// the linear law with k_n free. The three series differ in stress range
+// only (H/W = 1); the baseline is calibrated on the two lower ones and must
+// extrapolate to the held-out 2-20 kPa, where a linear spring fitted below
+// is too soft or too stiff. The Hertz candidate frees k_n under the Hertz
+// law in place of the linear one (apps/diagnose_model.cpp): only
+// k_n / sqrt(d_ref) is identifiable.
+//
+// Measured (session 9, hidden k_n 3.34e7): the baseline (k_n 2.96e7) has
+// held-out RMSE 0.033 against 0.0095 on calibration. The curvature
+// signature ranks Hertz third (share 0.075; rolling 0.205, wall friction
+// 0.185), so the test has every candidate tested (test_top = 3): Hertz gains
+// 76% on the held-out series (dBIC -22.8) and recovers k_n 3.735e7 (+11.8%);
+// wall friction gains 48% (dBIC -6.1, mu_w 0.037), rolling 18%. 536 + 4 scan
+// and ~20 simplex evaluations per candidate; about 5 min on 2 cores.
+SyntheticSpec stress_range_dataset(const ParamSet& hidden, std::uint64_t seed) {
+  SyntheticSpec spec;
+  spec.config_toml = disc_model(0.01);
+  spec.hidden = hidden;
+  spec.noise = 0.002;  // [-] on e
+  spec.seed = seed;
+  spec.specimens = 4;
+  spec.series.push_back({"lo", oedometer(0.16, 0.16, 0.01), log_stresses(500, 5000, 9)});
+  spec.series.push_back({"mid", oedometer(0.16, 0.16, 0.01), log_stresses(1000, 10000, 9)});
+  spec.series.push_back({"hi", oedometer(0.16, 0.16, 0.01), log_stresses(2000, 20000, 9)});
+  return spec;
+}
+
+TEST(Diagnose, FindsHiddenHertzContacts) {
+  std::mt19937_64 rng(5);
+  const double hidden = 1e7 * std::pow(6.0, std::uniform_real_distribution<double>(0, 1)(rng));
+  ParamSet h;
+  h.strings.push_back({"contact.law", "hertz"});
+  h.numbers.push_back({"contact.hertz_depth", 1e-3});
+  h.numbers.push_back({"contact.kn", hidden});
+  const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_hertz").string();
+  const std::string manifest = write_synthetic_dataset(stress_range_dataset(h, 5), dir);
+  std::ofstream(dir + "/base.toml") << disc_model(0.01);
+  std::ofstream(dir + "/model.toml") << "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [5e6, 1e8]\n"
+                                        "[calibration]\nseries = [\"lo\", \"mid\"]\n"
+                                        "[diagnose]\ncandidates = [\"wall_friction\", \"rolling_resistance\", \"hertz_contact\"]\n"
+                                        "samples = 4\nmax_evaluations = 20\ntest_top = 3\n";
+  const CliResult r = run_cli("diagnose " + manifest + " --model " + dir + "/model.toml -o " + dir + "/out --force");
+  std::printf("%s\n", r.out.c_str());
+  ASSERT_EQ(r.code, 0);
+  const std::string report = read_text(dir + "/out/report.json");
+  const double got = json_number(report, "\"extended\"", "contact.kn");
+  const double gain = json_number(report, "\"hertz_contact\": {", "gain_held_out");
+  std::printf("[hertz] hidden k_n %.4g Pa/m at 1 mm, recovered %.4g (%+.1f%%), held-out gain %.1f%%\n", hidden, got,
+              100 * (got / hidden - 1), 100 * gain);
+  EXPECT_EQ(named_cause(report), "hertz_contact");
   EXPECT_GE(gain, 0.5);
   EXPECT_NEAR(got / hidden, 1.0, 0.3);
 }
