@@ -59,6 +59,19 @@ std::string named_cause(const std::string& report) {
   return std::regex_search(report, m, std::regex("\"named_cause\": \"([a-z_]*)\"")) ? m[1].str() : "?";
 }
 
+// The acceptance of a hidden-mechanism test: the named cause is the hidden
+// one, its extension lowers the held-out RMSE by >= 50%, and the parameter
+// `key` it recovers is within 30% of the hidden value.
+void expect_found(const std::string& report, const std::string& mechanism, const std::string& key, double hidden) {
+  const double got = json_number(report, "\"extended\"", key);
+  const double gain = json_number(report, "\"" + mechanism + "\": {", "gain_held_out");
+  std::printf("[%s] hidden %s %.4g, recovered %.4g (%+.1f%%), held-out gain %.1f%%\n", mechanism.c_str(), key.c_str(),
+              hidden, got, 100 * (got / hidden - 1), 100 * gain);
+  EXPECT_EQ(named_cause(report), mechanism);
+  EXPECT_GE(gain, 0.5);
+  EXPECT_NEAR(got / hidden, 1.0, 0.3);
+}
+
 // The three-aspect-ratio disc dataset of the wall-friction test; hidden:
 // the mechanism (empty: none).
 SyntheticSpec aspect_ratio_dataset(const ParamSet& hidden, std::uint64_t seed) {
@@ -115,14 +128,7 @@ TEST(Diagnose, DISABLED_FindsHiddenWallFriction) {
   const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset(h, 7), dir);
   const CliResult r = diagnose(dir, manifest, "\"wall_friction\", \"rolling_resistance\", \"hertz_contact\"");
   ASSERT_EQ(r.code, 0);
-  const std::string report = read_text(dir + "/out/report.json");
-  const double got = json_number(report, "\"extended\"", "contact.wall.mu");
-  const double gain = json_number(report, "\"wall_friction\": {", "gain_held_out");
-  std::printf("[wall friction] hidden mu_w %.4f, recovered %.4f (%+.1f%%), held-out gain %.1f%%\n", hidden, got,
-              100 * (got / hidden - 1), 100 * gain);
-  EXPECT_EQ(named_cause(report), "wall_friction");
-  EXPECT_GE(gain, 0.5);
-  EXPECT_NEAR(got / hidden, 1.0, 0.3);
+  expect_found(read_text(dir + "/out/report.json"), "wall_friction", "contact.wall.mu", hidden);
 }
 
 
@@ -172,14 +178,7 @@ TEST(Diagnose, FindsHiddenHertzContacts) {
   const CliResult r = run_cli("diagnose " + manifest + " --model " + dir + "/model.toml -o " + dir + "/out --force");
   std::printf("%s\n", r.out.c_str());
   ASSERT_EQ(r.code, 0);
-  const std::string report = read_text(dir + "/out/report.json");
-  const double got = json_number(report, "\"extended\"", "contact.kn");
-  const double gain = json_number(report, "\"hertz_contact\": {", "gain_held_out");
-  std::printf("[hertz] hidden k_n %.4g Pa/m at 1 mm, recovered %.4g (%+.1f%%), held-out gain %.1f%%\n", hidden, got,
-              100 * (got / hidden - 1), 100 * gain);
-  EXPECT_EQ(named_cause(report), "hertz_contact");
-  EXPECT_GE(gain, 0.5);
-  EXPECT_NEAR(got / hidden, 1.0, 0.3);
+  expect_found(read_text(dir + "/out/report.json"), "hertz_contact", "contact.kn", hidden);
 }
 
 }  // namespace
