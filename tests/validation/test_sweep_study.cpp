@@ -37,7 +37,6 @@ namespace {
 
 const char* kDir = "softgrain_sweep_study";
 constexpr double kStopStress = 8e3;  // [Pa]
-constexpr double kDiameter = 0.04;    // [m]
 
 std::string write(const std::string& name, const std::string& body) { return test::write_temp_file(kDir, name, body); }
 
