@@ -46,6 +46,8 @@ const std::map<std::string, KeyDoc>& docs() {
        {"-", "g1 in [0, 1): share of the rubber's shear (mu) term in a Maxwell branch (viscoelastic rubber, docs/model_options.md); 0: elastic"}},
       {"deposit:grains.soft.maxwell_time", {"s", "relaxation time tau of the Maxwell branch"}},
       {"deposit:grains.soft.mass_scaling", {"-", ">= 1: soft-node inertia factor for quasi-static runs"}},
+      {"deposit:grains.soft.mass_scaling_kind",
+       {"-", "\"uniform\": every node's inertia (a grain also falls and turns slower); \"selective\": the deformation modes only, translation and rotation keep the true inertia (docs/model_options.md)"}},
       {"deposit:contact.node_spacing", {"m", "largest distance between contour nodes"}},
       {"deposit:contact.disk_contact_length", {"m", "stiffness length of disk contacts; 0: the node spacing"}},
       {"deposit:contact.kn", {"Pa/m", "normal penalty stiffness, grain-grain"}},

@@ -155,7 +155,8 @@ std::string to_toml(const DepositionConfig& c) {
     << c.soft_fraction << "\nrigid_shape = \"" << c.rigid_shape << "\"\ndiameter_spread = " << c.diameter_spread
     << "\n\n[grains.soft]\nE = " << c.soft.E << "  # Pa\nnu = " << c.soft.nu
     << "\ndensity = " << c.soft.density << "  # kg/m^3\nnode_spacing = " << c.soft_node_spacing
-    << "  # m\ndamping = " << c.soft_damping << "  # 1/s\nmass_scaling = " << c.mass_scaling << "\nmaxwell_ratio = " << c.soft.maxwell.ratio
+    << "  # m\ndamping = " << c.soft_damping << "  # 1/s\nmass_scaling = " << c.mass_scaling << "\nmass_scaling_kind = \"" << c.mass_scaling_kind
+    << "\"\nmaxwell_ratio = " << c.soft.maxwell.ratio
     << "\nmaxwell_time = " << c.soft.maxwell.time << "  # s\n\n"
     << "[contact]\nkn = " << c.grain.kn << "  # Pa/m\nkt = " << c.grain.kt << "  # Pa/m\nmu = "
     << c.grain.mu << "\ndamping_ratio = " << c.grain.damping_ratio << "\nnode_spacing = "
@@ -228,6 +229,7 @@ World build_deposition(const DepositionConfig& c) {
   ws.disk_contact_length = c.disk_contact_length;
   ws.soft_damping = c.soft_damping;
   ws.mass_scaling = c.mass_scaling;
+  ws.selective_mass_scaling = c.mass_scaling_kind == "selective";
   if (c.contact_law == "hertz") ws.hertz_depth = c.hertz_depth;
   ws.hertz_bound_depth = c.max_depth_fraction * c.diameter;  // the blow-up check's depth
   World w(ws);

@@ -51,6 +51,8 @@ struct DepositionConfig {
   double soft_node_spacing = 0.004; // [m] EFG node spacing h
   double soft_damping = 0.0;        // [1/s] mass-proportional damping of the deformation
   double mass_scaling = 1.0;        // [-] >= 1, soft-node inertia factor (quasi-static runs)
+  std::string mass_scaling_kind = "uniform";  // "uniform": every node's inertia; "selective":
+                                    //   the deformation modes only (rigid motion keeps the true mass)
   // [contact] grain-grain and [contact.wall] grain-wall
   ContactParams grain{1e9, 1e9, 0.5, 0.7};
   ContactParams wall{1e9, 1e9, 0.01, 0.7};

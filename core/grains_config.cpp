@@ -45,6 +45,9 @@ void read_soft_material(ConfigTable& s, DepositionConfig& c) {
   c.soft_damping = s.number("damping", c.soft_damping, Range::non_negative);
   c.mass_scaling = s.number("mass_scaling", c.mass_scaling, Range::positive);
   if (c.mass_scaling < 1) s.fail("mass_scaling", "must be >= 1");
+  c.mass_scaling_kind = s.string("mass_scaling_kind", c.mass_scaling_kind);
+  if (c.mass_scaling_kind != "uniform" && c.mass_scaling_kind != "selective")
+    s.fail("mass_scaling_kind", "must be \"uniform\" or \"selective\", got \"" + c.mass_scaling_kind + "\"");
 }
 
 void read_grains_table(ConfigTable& t, DepositionConfig& c, const fs::path& base) {

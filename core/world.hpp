@@ -186,6 +186,8 @@ struct WorldSettings {
   double smooth_fraction = 0.05;   // [-] smooth-minimum width / node spacing (shape_query.hpp)
   double mass_scaling = 1;         // [-] >= 1: inertia of soft-grain nodes multiplied (quasi-static
                                    //     runs; gravity still acts on the true mass)
+  bool selective_mass_scaling = false;  // mass_scaling on each soft grain's deformation only: its
+                                   //     translation and rotation keep the true inertia (world_soft.cpp)
   double soft_damping = 0;         // [1/s] mass-proportional damping of the soft grains'
                                    //     deformation (velocity relative to the grain's rigid motion)
   double hertz_depth = 0;          // [m] d_ref of the Hertz law of analytic disk contacts
@@ -301,6 +303,13 @@ class World {
   std::vector<SoftBatch> soft_batches_;  // soft_batches() for soft_batch_bodies_ soft bodies
   std::size_t soft_batch_bodies_ = static_cast<std::size_t>(-1);
   void integrate_soft(double& ke, double& pe, double& unbalanced, double& weight, double& vmax);
+  struct RigidPart {        // rigid acceleration of a soft body's forces (selective scaling)
+    Vec2 xc{0, 0}, a{0, 0};  // [m] centre of mass, [m/s^2] its acceleration
+    double alpha = 0;        // [1/s^2] angular acceleration
+    double mass = 0, inertia = 0;  // [kg/m], [kg m] true
+  };
+  RigidPart rigid_part(int k) const;
+  static double rigid_compliance(const mf::SoftModel& m);
   void summarise_soft(int s);
   double branch_energy_of_state() const;
   // Contact-point kinematics and loads. The rigid branch is inline (it runs

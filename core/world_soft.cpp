@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 namespace sg {
@@ -302,9 +303,23 @@ void World::soft_batch_forces(const SoftBatch& b) {
 // Leapfrog for the nodes, with the mass-proportional damping of the
 // deformation (velocity relative to the grain's rigid motion of the last
 // step) and its dissipation measured as for the contact dashpots.
+//
+// Selective mass scaling (settings_.selective_mass_scaling, s =
+// mass_scaling > 1): the scaled mass matrix is M_s = M (Pi + s (1 - Pi)),
+// Pi the M-orthogonal projection on the grain's rigid modes (translation and
+// the rotation about its centre of mass), so only the deformation modes are
+// s times heavier (the idea of Olovsson, Simonsson & Unosson 2005, with the
+// rigid modes as the kept subspace). Its inverse gives the node accelerations
+//   a_j = a_r(x_j) + (f_j / m_j - a_r(x_j)) / s,
+// a_r the rigid acceleration the forces give the grain with its true mass M
+// and inertia I: gravity gives g exactly, the grain falls, turns and carries
+// momentum as one of its true mass, and the highest (deformation)
+// frequencies drop by sqrt(s). The kinetic energy is 1/2 v.M_s.v: the
+// uniformly scaled sum less (s - 1) times the rigid part.
 void World::integrate_soft(double& ke, double& pe, double& unbalanced, double& weight, double& vmax) {
   const Vec2 g = settings_.gravity;
-  const double alpha = settings_.soft_damping;
+  const double alpha = settings_.soft_damping, s = settings_.mass_scaling;
+  const bool selective = settings_.selective_mass_scaling && s > 1;
   double dissipated = 0, branch_work = 0, branch = 0;
   for (std::size_t k = 0; k < soft_.size(); ++k) {
     const bool maxwell = soft_.maxwell_start[k + 1] > soft_.maxwell_start[k];
@@ -312,7 +327,9 @@ void World::integrate_soft(double& ke, double& pe, double& unbalanced, double& w
     const int i = soft_.body[k];
     const Vec2 xc = bodies_.x[i], vc = bodies_.v[i];
     const double wc = bodies_.omega[i];
-    Vec2 net(0, 0);
+    const RigidPart rp = selective ? rigid_part(static_cast<int>(k)) : RigidPart{};
+    Vec2 net(0, 0), p_old(0, 0), p_new(0, 0);
+    double l_old = 0, l_new = 0;
     for (int j = soft_.node_start[k]; j < soft_.node_start[k + 1]; ++j) {
       const double m = soft_.m[j], ms = soft_.ms[j];
       Vec2 fd(0, 0);
@@ -321,16 +338,28 @@ void World::integrate_soft(double& ke, double& pe, double& unbalanced, double& w
         fd = -alpha * ms * (soft_.v[j] - vc - wc * Vec2(-r.y(), r.x()));
       }
       const Vec2 f = soft_.f[j] + m * g;
-      const Vec2 v_new = soft_.v[j] + dt_ * (f + fd) / ms;
+      Vec2 a = (f + fd) / ms;
+      const Vec2 r = soft_.p[j] - rp.xc;
+      if (selective) {  // g + (1 - 1/s) a_r + (f_j + fd_j) / (s m_j): fd has no rigid part
+        const Vec2 ar = rp.a + rp.alpha * Vec2(-r.y(), r.x());
+        a = g + (1 - 1 / s) * ar + (soft_.f[j] + fd) / ms;
+      }
+      const Vec2 v_new = soft_.v[j] + dt_ * a;
       dissipated -= 0.5 * fd.dot(soft_.v[j] + v_new) * dt_;  // work over the step (contact_law.hpp)
       if (maxwell) branch_work += 0.5 * soft_.fb[j].dot(soft_.v[j] + v_new) * dt_;  // done on the branch
       ke += 0.5 * ms * soft_.v[j].dot(v_new);
+      if (selective) {
+        p_old += m * soft_.v[j], p_new += m * v_new;
+        l_old += m * (r.x() * soft_.v[j].y() - r.y() * soft_.v[j].x());
+        l_new += m * (r.x() * v_new.y() - r.y() * v_new.x());
+      }
       pe -= m * g.dot(soft_.p[j]);
       net += f;
       soft_.v[j] = v_new;
       soft_.p[j] += dt_ * v_new;
       vmax = std::max(vmax, v_new.norm());
     }
+    if (selective) ke -= 0.5 * (s - 1) * (p_old.dot(p_new) / rp.mass + l_old * l_new / rp.inertia);
     unbalanced += net.norm();
     weight += bodies_.mass[i] * g.norm();
     summarise_soft(static_cast<int>(k));
@@ -340,6 +369,26 @@ void World::integrate_soft(double& ke, double& pe, double& unbalanced, double& w
     energy_.damping += branch_work - (branch - branch_prev_);
     branch_prev_ = branch;
   }
+}
+
+// The rigid acceleration that soft body k's contact and internal forces
+// (without gravity, whose share is g exactly) give it with its true mass and
+// inertia about its present centre of mass.
+World::RigidPart World::rigid_part(int k) const {
+  const int a = soft_.node_start[k], b = soft_.node_start[k + 1];
+  RigidPart rp;
+  Vec2 mx(0, 0), F(0, 0);
+  for (int j = a; j < b; ++j) rp.mass += soft_.m[j], mx += soft_.m[j] * soft_.p[j], F += soft_.f[j];
+  rp.xc = mx / rp.mass;
+  double torque = 0;
+  for (int j = a; j < b; ++j) {
+    const Vec2 r = soft_.p[j] - rp.xc;
+    torque += r.x() * soft_.f[j].y() - r.y() * soft_.f[j].x();
+    rp.inertia += soft_.m[j] * r.squaredNorm();
+  }
+  rp.a = F / rp.mass;
+  rp.alpha = torque / rp.inertia;
+  return rp;
 }
 
 // Centre of mass, mean velocity and mean spin of soft body k (true masses).
@@ -367,6 +416,21 @@ void World::summarise_soft(int k) {
   bodies_.inertia[i] = I;
 }
 
+// 1/M + R^2/I [m/kg] of a soft shape in its reference state (R: its farthest
+// node from the centre of mass): the rigid modes' share of a unit penalty.
+double World::rigid_compliance(const mf::SoftModel& m) {
+  double M = 0, I = 0, r2 = 0;
+  Vec2 mx(0, 0);
+  for (int j = 0; j < m.nodes(); ++j) M += m.mass()[j], mx += m.mass()[j] * m.reference()[j];
+  const Vec2 xc = mx / M;
+  for (int j = 0; j < m.nodes(); ++j) {
+    const double d2 = (m.reference()[j] - xc).squaredNorm();
+    I += m.mass()[j] * d2;
+    r2 = std::max(r2, d2);
+  }
+  return 1 / M + r2 / I;
+}
+
 // Stable step of the soft bodies: highest eigenvalue of M^-1 (K + K_c) <=
 // w_int^2 + lambda_max(M^-1 K_c) (Weyl), K_c the penalty of every ring point
 // counted four times (both passes, and a partner moving against it), over
@@ -384,8 +448,22 @@ double World::soft_stable_dt(DtLimit& lim) const {
       kmax = std::max({kmax, p.kn, p.kt});
       zeta = std::max(zeta, p.damping_ratio);
     }
-    const double w_int = m.max_frequency();
-    const double w2 = (w_int * w_int + 4 * m.contact_eigen_bound(kmax)) / settings_.mass_scaling;
+    const double w_int = m.max_frequency(), s = settings_.mass_scaling;
+    double w2 = (w_int * w_int + 4 * m.contact_eigen_bound(kmax)) / s;
+    if (settings_.selective_mass_scaling && s > 1) {
+      // M_s^-1 = M^-1/2 Q^2 M^-1/2, Q = Pi + (1 - Pi) / sqrt(s) (see
+      // integrate_soft). The internal stiffness has the rigid modes in its
+      // null space: w_int^2 / s. For the penalty, x = Q u splits into a
+      // rigid part a = Pi u and a scaled rest b = (1 - Pi) u / sqrt(s), and
+      // x' K x <= (|a|_K + |b|_K)^2 <= lambda_rigid + lambda_c / s over unit u
+      // (Cauchy-Schwarz twice). lambda_rigid <= the trace over the three rigid
+      // modes, K_ring (1/M + R^2/I) with K_ring the penalty of the whole ring
+      // counted four times as above: the bound compute_stable_dt gives a
+      // rigid body of the rubber's mass, so the grain's step tends to that
+      // of a rigid rubber disc as s grows.
+      const double ring = kmax * std::accumulate(m.ring_tributary().begin(), m.ring_tributary().end(), 0.0);
+      w2 = (w_int * w_int + 4 * m.contact_eigen_bound(kmax)) / s + 4 * ring * rigid_compliance(m);
+    }
     const double w = std::sqrt(w2);
     const double z = std::sqrt(2.0) * zeta + settings_.soft_damping / (2 * w);
     const double dt = 2 / w * (std::sqrt(1 + z * z) - z);

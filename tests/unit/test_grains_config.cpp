@@ -108,6 +108,8 @@ TEST(GrainsConfig, BadEntriesAreOneErrorAtTheirLine) {
                "<test>:7: grains[1].nu: must be in (-1, 0.5) (0.5 is incompressible)");
   expect_error(poly + "[[grains]]\nkind = \"soft\"\ncount = 3\nnode_spacing = 0.02\n",
                "<test>:7: grains[1].node_spacing: must be <= diameter / 4 (0.010000 m) so the grain has enough nodes");
+  expect_error(poly + "[[grains]]\nkind = \"soft\"\ncount = 3\nmass_scaling_kind = \"modal\"\n",
+               "<test>:7: grains[1].mass_scaling_kind: must be \"uniform\" or \"selective\", got \"modal\"");
   expect_error(poly + "[[grains]]\nkind = \"gravel\"\ncount = 3\n",
                "<test>:5: grains[1].kind: must be \"polygon\", \"disk\" or \"soft\", got \"gravel\"");
   expect_error(poly + "[[grains]]\ncount = 3\n", "<test>:4: grains[1].kind: missing: \"polygon\", \"disk\" or \"soft\"");

@@ -59,6 +59,87 @@ TEST(SoftWorld, FreeFlightConservesLinearAndAngularMomentum) {
   EXPECT_LT(std::abs(m1.L - m0.L), 1e-10 * Lscale);
 }
 
+// Selective mass scaling (s = 25) in free flight under gravity, spinning so
+// that it deforms: the centre of mass falls at g and the true momentum
+// sum m v gains exactly M g t, the true angular momentum about the centre
+// stays (both to round-off: the rigid part of the accelerations uses the
+// true mass and inertia), while the uniform scaling would fall at g / s.
+TEST(SoftWorld, SelectiveMassScalingKeepsTheRigidMotion) {
+  WorldSettings ws;
+  ws.gravity = {0, -9.81};
+  ws.mass_scaling = 25;
+  ws.selective_mass_scaling = true;
+  World w(ws);
+  w.add_material({"rubber", 1150});
+  const int b = add_rubber_disc(w, 0.004, {0.3, 0.4});
+  SoftBodies& s = w.soft();
+  for (std::size_t j = 0; j < s.p.size(); ++j) {
+    const Vec2 r = s.p[j] - w.bodies().x[b];
+    s.v[j] = Vec2(1.5, -0.5) + 40.0 * Vec2(-r.y(), r.x());
+  }
+  w.initialise();
+  auto true_momentum = [&](Vec2 xc) {
+    Momentum m;
+    for (std::size_t j = 0; j < s.p.size(); ++j) {
+      const Vec2 r = s.p[j] - xc;
+      m.p += s.m[j] * s.v[j];
+      m.L += s.m[j] * (r.x() * s.v[j].y() - r.y() * s.v[j].x());
+    }
+    return m;
+  };
+  w.step();
+  const Momentum m0 = true_momentum(w.bodies().x[b]);
+  const double t0 = w.time();
+  for (int i = 0; i < 5000; ++i) w.step();
+  const Momentum m1 = true_momentum(w.bodies().x[b]);
+  const double M = w.bodies().mass[b], t = w.time() - t0;
+  const Vec2 expected = m0.p + M * t * ws.gravity;
+  const double pscale = M * 1.6, Lscale = M * 40 * kRadius * kRadius;
+  std::cout << "selective free flight over " << t << " s (dt " << w.dt() << " s): |dp - M g t| / p = "
+            << (m1.p - expected).norm() / pscale << ", |dL| / L = " << std::abs(m1.L - m0.L) / Lscale << ", elastic "
+            << w.energy().elastic << " J/m\n";
+  EXPECT_GT(w.energy().elastic, 0);
+  EXPECT_LT((m1.p - expected).norm(), 1e-10 * pscale);
+  EXPECT_LT(std::abs(m1.L - m0.L), 1e-6 * Lscale);
+}
+
+// The same bounce as below with selective scaling (s = 9): the energy with the
+// scaled kinetic energy 1/2 v.M_s.v closes within 1%, and the step is longer
+// than the unscaled one by at least 2 (sqrt(9) = 3 for the internal modes;
+// the penalty's bound is looser).
+TEST(SoftWorld, SelectiveMassScalingBounceConservesEnergy) {
+  auto bounce = [](double scaling, double* dt) {
+    WorldSettings ws;
+    ws.gravity = {0, -9.81};
+    ws.mass_scaling = scaling;
+    ws.selective_mass_scaling = true;
+    World w(ws);
+    w.add_material({"grain", 2650});
+    w.set_contact(0, 0, ContactParams{1e9, 1e9, 0.0, 0.0});
+    test::add_base(w, 0.5);
+    const int b = add_rubber_disc(w, 0.004, {0.0, kRadius + 0.05});
+    w.initialise();
+    w.step();
+    *dt = w.dt();
+    const double e0 = w.energy().total(), scale = w.bodies().mass[b] * 9.81 * 0.05;
+    double worst = 0;
+    bool rebounded = false;
+    while (w.time() < 0.25) {
+      w.step();
+      worst = std::max(worst, std::abs(w.energy().total() - e0));
+      if (w.bodies().v[b].y() > 0.5) rebounded = true;
+    }
+    EXPECT_TRUE(rebounded);
+    return worst / scale;
+  };
+  double dt1 = 0, dt9 = 0;
+  bounce(1, &dt1);
+  const double err = bounce(9, &dt9);
+  std::cout << "selective bounce: dt " << dt9 << " s against " << dt1 << " s unscaled, worst |dE| / E_drop " << err << "\n";
+  EXPECT_LT(err, 0.01);
+  EXPECT_GT(dt9, 2 * dt1);
+}
+
 // Dropped from 5 cm onto a frictionless, undamped base: the energy
 // (kinetic + gravity + elastic + contact) stays within 1% over the impact,
 // and the disc comes back up.
@@ -206,11 +287,16 @@ namespace {
 // slow approach (8 mm in 2 s) with mass scaling 100 (slowest mode ~45 Hz,
 // 90 periods per run) and a light deformation damping (alpha = 20/s: ~5% of
 // critical for that mode; its viscous force is ~0.1% of the plate force).
-TEST(SoftWorld, ExplicitQuasiStaticSqueezeMatchesTheStaticSolver) {
+// Returns the largest relative force difference. selective: the scaling on
+// the deformation only, and the bottom plate held still, so the disc's
+// centre moves down at v while it is squeezed (its rigid motion keeps the
+// true inertia).
+double squeeze_against_static_solver(bool selective) {
   const double R = kRadius, D = 2 * R, h = R / 5;
   WorldSettings ws;
   ws.gravity = {0, 0};
   ws.mass_scaling = 100;
+  ws.selective_mass_scaling = selective;
   ws.soft_damping = 20;
   World w(ws);
   w.add_material({"rubber", 1150});
@@ -223,8 +309,9 @@ TEST(SoftWorld, ExplicitQuasiStaticSqueezeMatchesTheStaticSolver) {
     y1 = std::max(y1, X.y());
   }
   const double T = 2.0, v = 0.2 * D / (2 * T);  // [s], [m/s] per plate
-  const int bottom = w.add_wall({"bottom", {R, y0}, {-R, y0}, {0, 1}, {0, v}, 0, {0, 0}});
-  const int top = w.add_wall({"top", {-R, y1}, {R, y1}, {0, -1}, {0, -v}, 0, {0, 0}});
+  const double v_bottom = selective ? 0.0 : v, v_top = selective ? 2 * v : v;
+  const int bottom = w.add_wall({"bottom", {R, y0}, {-R, y0}, {0, 1}, {0, v_bottom}, 0, {0, 0}});
+  const int top = w.add_wall({"top", {-R, y1}, {R, y1}, {0, -1}, {0, -v_top}, 0, {0, 0}});
   w.initialise();
   const std::vector<double> at{0.05 * D, 0.10 * D, 0.15 * D, 0.20 * D};
   mf::PlateCompression pc;
@@ -240,13 +327,17 @@ TEST(SoftWorld, ExplicitQuasiStaticSqueezeMatchesTheStaticSolver) {
     const double f_static = ref.states[next].force;
     const double err = std::abs(f_explicit - f_static) / f_static;
     worst = std::max(worst, err);
-    std::cout << "squeeze " << at[next] / D * 100 << "%: explicit " << f_explicit << " N/m, static " << f_static
-              << " N/m, difference " << 100 * err << "%, area change "
-              << 100 * (w.current_area(b) / w.area(b) - 1) << "%\n";
+    std::cout << (selective ? "selective " : "uniform ") << "squeeze " << at[next] / D * 100 << "%: explicit "
+              << f_explicit << " N/m, static " << f_static << " N/m, difference " << 100 * err << "%, area change "
+              << 100 * (w.current_area(b) / w.area(b) - 1) << "%, dt " << w.dt() << " s\n";
     ++next;
   }
-  EXPECT_LT(worst, 0.02);
+  return worst;
 }
+
+TEST(SoftWorld, ExplicitQuasiStaticSqueezeMatchesTheStaticSolver) { EXPECT_LT(squeeze_against_static_solver(false), 0.02); }
+
+TEST(SoftWorld, SelectiveMassScalingKeepsTheQuasiStaticSqueeze) { EXPECT_LT(squeeze_against_static_solver(true), 0.02); }
 
 }  // namespace
 }  // namespace sg
