@@ -47,7 +47,7 @@ const std::map<std::string, KeyDoc>& docs() {
       {"deposit:grains.soft.maxwell_time", {"s", "relaxation time tau of the Maxwell branch"}},
       {"deposit:grains.soft.mass_scaling", {"-", ">= 1: soft-node inertia factor for quasi-static runs"}},
       {"deposit:grains.soft.mass_scaling_kind",
-       {"-", "\"uniform\": every node's inertia (a grain also falls and turns slower); \"selective\": the deformation modes only, translation and rotation keep the true inertia (docs/model_options.md)"}},
+       {"-", "\"uniform\": every node's inertia (a grain also falls and turns slower); \"selective\": the deformation modes only, translation and rotation keep the true inertia (docs/design.md, soft grains)"}},
       {"deposit:contact.node_spacing", {"m", "largest distance between contour nodes"}},
       {"deposit:contact.disk_contact_length", {"m", "stiffness length of disk contacts; 0: the node spacing"}},
       {"deposit:contact.kn", {"Pa/m", "normal penalty stiffness, grain-grain"}},

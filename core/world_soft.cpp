@@ -450,7 +450,7 @@ double World::soft_stable_dt(DtLimit& lim) const {
     }
     const double w_int = m.max_frequency(), s = settings_.mass_scaling;
     double w2 = (w_int * w_int + 4 * m.contact_eigen_bound(kmax)) / s;
-    if (settings_.selective_mass_scaling && s > 1) {
+    if (settings_.selective_mass_scaling && s > 1) {  // plus the rigid modes' share:
       // M_s^-1 = M^-1/2 Q^2 M^-1/2, Q = Pi + (1 - Pi) / sqrt(s) (see
       // integrate_soft). The internal stiffness has the rigid modes in its
       // null space: w_int^2 / s. For the penalty, x = Q u splits into a
@@ -462,7 +462,7 @@ double World::soft_stable_dt(DtLimit& lim) const {
       // rigid body of the rubber's mass, so the grain's step tends to that
       // of a rigid rubber disc as s grows.
       const double ring = kmax * std::accumulate(m.ring_tributary().begin(), m.ring_tributary().end(), 0.0);
-      w2 = (w_int * w_int + 4 * m.contact_eigen_bound(kmax)) / s + 4 * ring * rigid_compliance(m);
+      w2 += 4 * ring * rigid_compliance(m);
     }
     const double w = std::sqrt(w2);
     const double z = std::sqrt(2.0) * zeta + settings_.soft_damping / (2 * w);
