@@ -338,13 +338,14 @@ void World::integrate_soft(double& ke, double& pe, double& unbalanced, double& w
         fd = -alpha * ms * (soft_.v[j] - vc - wc * Vec2(-r.y(), r.x()));
       }
       const Vec2 f = soft_.f[j] + m * g;
-      Vec2 a = (f + fd) / ms;
       const Vec2 r = soft_.p[j] - rp.xc;
+      // Uniform: the expression of the builds before the selective kind, so
+      // its results stay the same bit for bit.
+      Vec2 v_new = soft_.v[j] + dt_ * (f + fd) / ms;
       if (selective) {  // g + (1 - 1/s) a_r + (f_j + fd_j) / (s m_j): fd has no rigid part
         const Vec2 ar = rp.a + rp.alpha * Vec2(-r.y(), r.x());
-        a = g + (1 - 1 / s) * ar + (soft_.f[j] + fd) / ms;
+        v_new = soft_.v[j] + dt_ * (g + (1 - 1 / s) * ar + (soft_.f[j] + fd) / ms);
       }
-      const Vec2 v_new = soft_.v[j] + dt_ * a;
       dissipated -= 0.5 * fd.dot(soft_.v[j] + v_new) * dt_;  // work over the step (contact_law.hpp)
       if (maxwell) branch_work += 0.5 * soft_.fb[j].dot(soft_.v[j] + v_new) * dt_;  // done on the branch
       ke += 0.5 * ms * soft_.v[j].dot(v_new);
