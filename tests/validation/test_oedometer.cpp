@@ -1,6 +1,7 @@
 // Oedometer on a small deposited packing: the curve, K0, the compaction
 // index, penetration, and (on a 200-grain packing) the quasi-static check.
 #include "core/oedometer.hpp"
+#include "core/oedometer_curves.hpp"
 
 #include <gtest/gtest.h>
 
@@ -45,30 +46,6 @@ OedometerResult compress(double velocity, const std::string& name) {
   return run_oedometer(c, packing(), {(fs::temp_directory_path() / name).string(), true, false});
 }
 
-// e at a given sigma_v [Pa] on the loading path: the first record where
-// sigma_v, smoothed by a running mean over +-half records, reaches sigma
-// (linear interpolation between records); NaN if it never does. A packing
-// of tens to hundreds of grains gives a piston force that jumps as contacts
-// under the piston make and break; e (box) is a function of the piston
-// height only, so the mean over a few records is the stress the sample
-// carries at that height.
-double e_at(const std::vector<OedometerRecord>& r, double sigma, int half = 10) {
-  const int n = static_cast<int>(r.size());
-  std::vector<double> s(n);
-  for (int k = 0; k < n; ++k) {
-    double sum = 0;
-    int cnt = 0;
-    for (int j = std::max(0, k - half); j <= std::min(n - 1, k + half); ++j) sum += r[j].sigma_v, ++cnt;
-    s[k] = sum / cnt;
-  }
-  for (int k = 1; k < n; ++k)
-    if (s[k - 1] < sigma && s[k] >= sigma) {
-      const double t = (sigma - s[k - 1]) / (s[k] - s[k - 1]);
-      return r[k - 1].void_ratio + t * (r[k].void_ratio - r[k - 1].void_ratio);
-    }
-  return NAN;
-}
-
 TEST(Oedometer, CompactionCurveOfAnAngularPacking) {
   const OedometerResult r = compress(0.05, "softgrain_oedometer_a");
   ASSERT_GT(r.records.size(), 20u);
@@ -93,6 +70,21 @@ TEST(Oedometer, CompactionCurveOfAnAngularPacking) {
   EXPECT_GE(r.index.points, 5);
   EXPECT_LT(r.max_depth_run, 0.02 * d);
   EXPECT_LT(r.energy_residual, 0.02);
+
+  // timeseries.csv reads back as the records (9 significant digits), so a
+  // curve compared from the files is the run's own.
+  const std::vector<OedometerRecord> back =
+      read_oedometer_series((fs::temp_directory_path() / "softgrain_oedometer_a" / "timeseries.csv").string());
+  ASSERT_EQ(back.size(), r.records.size());
+  for (std::size_t k = 0; k < back.size(); ++k) {
+    EXPECT_NEAR(back[k].sigma_v, r.records[k].sigma_v, 1e-8 * std::abs(r.records[k].sigma_v) + 1e-12);
+    EXPECT_NEAR(back[k].void_ratio, r.records[k].void_ratio, 1e-8);
+    EXPECT_NEAR(back[k].height, r.records[k].height, 1e-8 * r.records[k].height);
+    EXPECT_EQ(back[k].branch, r.records[k].branch);
+  }
+  const CurveDifference same = compare_curves(back, r.records, 500, 10e3, 2);
+  EXPECT_GT(same.compared, 100);
+  EXPECT_LT(same.worst, 1e-7);
 }
 
 // The quasi-static check of issue 4 (docs/oedometer.md "Quasi-static check"):
@@ -152,14 +144,9 @@ TEST(Oedometer, DISABLED_HalvingThePistonSpeedKeepsTheCurve) {
   const double v = 0.0125;  // [m/s]
   const OedometerResult fast = press(v, "fast"), slow = press(v / 2, "slow");
   const double lo = 4e3, hi = 13.5e3;  // [Pa] compared range
-  double worst = 0, at = 0;
-  int compared = 0;
-  for (double s = lo; s <= hi; s *= 1.02) {
-    const double ef = e_at(fast.records, s), es = e_at(slow.records, s);
-    if (std::isnan(ef) || std::isnan(es)) continue;
-    if (std::abs(ef - es) / es > worst) worst = std::abs(ef - es) / es, at = s;
-    ++compared;
-  }
+  const CurveDifference diff = compare_curves(fast.records, slow.records, lo, hi, 10);
+  const double worst = diff.worst, at = diff.at;
+  const int compared = diff.compared;
   // I of the faster run over the compared range: at most its value at the
   // lowest stress and the end's (smallest) height. The records' own I uses the
   // raw sigma_v, which dips as contacts break.
