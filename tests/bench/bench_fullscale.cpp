@@ -66,25 +66,25 @@ void mixture(const std::string& name, const std::string& work, std::vector<Row>&
   rows.push_back({"fullscale_" + name + "_total", 2000, 0, dep_seconds + oed_seconds, "deposition + oedometer wall time"});
 }
 
-// Issue 4's quasi-static check at the paper's scale and speed: the SRM-0
-// packing (deposited unless work/srm0_deposit holds one, as --only
-// fullscale_srm0 leaves it) pressed at 5 and at 2.5 cm/s; the row
-// fullscale_quasistatic gives the largest |de|/e at equal sigma_v where the
-// inertial number of the faster run is below 1e-3, and below that stress.
-void quasi_static(const std::string& work, std::vector<Row>& rows) {
-  const std::string dep = work + "/srm0_deposit";
-  if (!std::filesystem::exists(dep + "/final.h5") && !deposit("srm0", work, rows)) return;
+// Issue 4's quasi-static check at the paper's scale and speed: the packing
+// of mixture `name` (deposited unless work/NAME_deposit holds one, as --only
+// fullscale_NAME leaves it) pressed at 5 and at 2.5 cm/s; the row
+// fullscale_quasistatic_NAME gives the largest |de|/e at equal sigma_v where
+// the inertial number of the faster run is below 1e-3, and below that stress.
+void quasi_static(const std::string& name, const std::string& work, std::vector<Row>& rows) {
+  if (!std::filesystem::exists(work + "/" + name + "_deposit/final.h5") && !deposit(name, work, rows)) return;
   double fast_s = 0, slow_s = 0;
-  if (!oedometer("srm0", "fullscale_oedometer.toml", "srm0_oedometer", work, rows, fast_s)) return;
-  if (!oedometer("srm0", "fullscale_oedometer_half.toml", "srm0_oedometer_half", work, rows, slow_s)) return;
-  const std::vector<OedometerRecord> fast = read_oedometer_series(work + "/srm0_oedometer/timeseries.csv");
-  const std::vector<OedometerRecord> slow = read_oedometer_series(work + "/srm0_oedometer_half/timeseries.csv");
-  // The seed-001 grains of fullscale_srm0.toml: d = 4 cm, rho = 2650 kg/m^3; piston 5 cm/s.
+  const std::string fast_run = name + "_oedometer", slow_run = name + "_oedometer_half";
+  if (!oedometer(name, "fullscale_oedometer.toml", fast_run, work, rows, fast_s)) return;
+  if (!oedometer(name, "fullscale_oedometer_half.toml", slow_run, work, rows, slow_s)) return;
+  const std::vector<OedometerRecord> fast = read_oedometer_series(work + "/" + fast_run + "/timeseries.csv");
+  const std::vector<OedometerRecord> slow = read_oedometer_series(work + "/" + slow_run + "/timeseries.csv");
+  // The seed-001 rigid grains of fullscale_NAME.toml: d = 4 cm, rho = 2650 kg/m^3; piston 5 cm/s.
   const double lo = quasi_static_stress(0.05, fast.back().height, 0.04, 2650, 1e-3);
   // +-1 record: sigma_v smoothed over +-0.25 mm of piston travel, as in the tests.
   const CurveDifference qs = compare_curves(fast, slow, lo, 100e3, 1);
   const CurveDifference below = compare_curves(fast, slow, 1e3, lo, 1);
-  rows.push_back({"fullscale_quasistatic", 2000, 0, fast_s + slow_s,
+  rows.push_back({"fullscale_quasistatic_" + name, 2000, 0, fast_s + slow_s,
                   fmt("5 vs 2.5 cm/s: worst |de|/e %.2f%% at %.1f kPa over [%.1f, 100] kPa (I < 1e-3 there), ",
                       100 * qs.worst, qs.at / 1e3, lo / 1e3) +
                       fmt("%.0f stresses; [1, %.1f] kPa: %.2f%% at %.1f kPa", qs.compared, lo / 1e3,
@@ -98,7 +98,8 @@ std::vector<Row> fullscale_rows(const std::string& work_dir, const std::string& 
   std::vector<Row> rows;
   if (which.empty() || which == "srm0") mixture("srm0", work_dir, rows);
   if (which.empty() || which == "srm30") mixture("srm30", work_dir, rows);
-  if (which == "quasistatic") quasi_static(work_dir, rows);
+  if (which == "quasistatic" || which == "quasistatic_srm0") quasi_static("srm0", work_dir, rows);
+  if (which == "quasistatic_srm30") quasi_static("srm30", work_dir, rows);
   return rows;
 }
 

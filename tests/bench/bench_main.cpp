@@ -12,8 +12,9 @@
 //   --only NAME runs one group: angular, disks, efg, pores; pores_study runs
 //   the resolution study of docs/pores.md, fullscale (or fullscale_srm0,
 //   fullscale_srm30) the 2000-grain seed-001 deposition + oedometer wall
-//   times (bench_fullscale.hpp), fullscale_quasistatic the SRM-0 oedometer
-//   at 5 and 2.5 cm/s compared (issue 4); these only when asked.
+//   times (bench_fullscale.hpp), fullscale_quasistatic (or
+//   fullscale_quasistatic_srm30) the SRM-0 (SRM-30) oedometer at 5 and 2.5
+//   cm/s compared (issue 4); these only when asked.
 // Numbers are measurements of this machine: compare ratios, not seconds.
 #include "bench_efg.hpp"
 #include "bench_fullscale.hpp"
@@ -150,7 +151,8 @@ int main(int argc, char** argv) {
     for (const Row& r : sg::bench::pores_rows(snap, "/tmp/softgrain_bench_pores")) rows.push_back(r);
   }
   // Full scale (tens of minutes to hours): only when asked.
-  if (only == "fullscale" || only == "fullscale_srm0" || only == "fullscale_srm30" || only == "fullscale_quasistatic")
+  if (only == "fullscale" || only == "fullscale_srm0" || only == "fullscale_srm30" ||
+      only.rfind("fullscale_quasistatic", 0) == 0)
     for (const Row& r : sg::bench::fullscale_rows("/tmp/softgrain_bench_fullscale",
                                                   only == "fullscale" ? "" : only.substr(10)))
       rows.push_back(r);

@@ -122,6 +122,9 @@ TEST(Oedometer, CompactionCurveOfAnAngularPacking) {
 // gives 2.005% at 4 kPa, the low end of the compared range (e 0.432 -> 0.340
 // and 0.342; I <= 9.7e-4 there): not met, by a hair. Moving the range or the
 // limit until it passes would hide that; issue 4 says so instead.
+// At seed 001's own scale and speed (2000 grains, 5 against 2.5 cm/s) the
+// check is a benchmark row, `softgrain_bench --only fullscale_quasistatic`
+// (about 25 min on 2 threads; docs/oedometer.md "At full scale").
 TEST(Oedometer, DISABLED_HalvingThePistonSpeedKeepsTheCurve) {
   const fs::path dir = fs::temp_directory_path() / "softgrain_oedometer_quasi_static";
   DepositionConfig p;
