@@ -1,6 +1,7 @@
 #include "apps/run_figures.hpp"
 
 #include "apps/plot.hpp"
+#include "core/csv_table.hpp"
 #include "core/run_output.hpp"
 #include "geometry/input_error.hpp"
 
@@ -15,14 +16,6 @@
 
 namespace sg::app {
 namespace {
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> v;
-  std::stringstream s(line);
-  for (std::string f; std::getline(s, f, ',');) v.push_back(f);
-  if (!line.empty() && line.back() == ',') v.emplace_back();  // an empty last cell
-  return v;
-}
-
 const std::vector<double>& column(const std::map<std::string, std::vector<double>>& t, const std::string& name,
                                   const std::string& path) {
   const auto it = t.find(name);
@@ -57,21 +50,14 @@ cv::Mat3b panel(const std::string& title, const std::string& xl, const std::stri
 }  // namespace
 
 std::map<std::string, std::vector<double>> read_csv_columns(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot read the CSV file");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path, 1, "", "empty CSV file");
-  const std::vector<std::string> names = split(line);
+  const CsvTable csv = read_csv_table(path);
   std::map<std::string, std::vector<double>> t;
-  for (long row = 2; std::getline(in, line); ++row) {
-    const std::vector<std::string> f = split(line);
-    if (f.size() != names.size()) throw InputError(path, row, "", "row has a different number of columns");
+  for (const std::vector<std::string>& f : csv.rows)
     for (std::size_t k = 0; k < f.size(); ++k) {
       char* end = nullptr;
       const double v = std::strtod(f[k].c_str(), &end);
-      t[names[k]].push_back(end == f[k].c_str() ? std::nan("") : v);
+      t[csv.names[k]].push_back(end == f[k].c_str() ? std::nan("") : v);  // a text cell (branch: load) is NaN
     }
-  }
   return t;
 }
 

@@ -1,7 +1,7 @@
 add_library(softgrain_core
   world.cpp world_soft.cpp world_rolling.cpp
   config.cpp sweep_config.cpp sweep.cpp sweep_tables.cpp process_pool.cpp
-  deposition.cpp grains_config.cpp oedometer.cpp oedometer_config.cpp oedometer_curves.cpp servo.cpp servo_accuracy.cpp biaxial.cpp
+  deposition.cpp grains_config.cpp oedometer.cpp oedometer_config.cpp oedometer_curves.cpp csv_table.cpp servo.cpp servo_accuracy.cpp biaxial.cpp
   dataset.cpp series_simulation.cpp
   measurements.cpp
   contact_network.cpp micromechanics.cpp

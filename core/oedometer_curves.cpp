@@ -1,14 +1,12 @@
 // Two e-sigma_v curves side by side (oedometer_curves.hpp).
 #include "core/oedometer_curves.hpp"
 
+#include "core/csv_table.hpp"
 #include "geometry/input_error.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <map>
-#include <sstream>
 
 namespace sg {
 
@@ -51,48 +49,28 @@ double quasi_static_stress(double speed, double height, double diameter, double 
   return density * root * root;
 }
 
-namespace {
-
-// The header's column indices by name.
-std::map<std::string, std::size_t> header_columns(const std::string& line) {
-  std::map<std::string, std::size_t> at;
-  std::stringstream h(line);
-  std::string name;
-  for (std::size_t k = 0; std::getline(h, name, ','); ++k) at[name] = k;
-  return at;
-}
-
-}  // namespace
-
 std::vector<OedometerRecord> read_oedometer_series(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "file", "cannot read the oedometer's timeseries.csv");
-  std::string line;
-  std::getline(in, line);
-  const std::map<std::string, std::size_t> at = header_columns(line);
-  const char* names[] = {"time_s", "height_m", "sigma_v_Pa", "void_ratio", "max_depth_m", "inertial_number", "branch_id"};
-  std::vector<std::size_t> col;
-  for (const char* n : names) {
-    const auto it = at.find(n);
-    if (it == at.end()) throw InputError(path, 1, n, "column missing: not an oedometer timeseries.csv");
-    col.push_back(it->second);
-  }
+  const CsvTable t = read_csv_table(path);
+  const char* names[] = {"time_s", "height_m", "sigma_v_Pa", "sigma_h_Pa", "void_ratio", "max_depth_m",
+                         "inertial_number", "branch_id"};
+  constexpr int n = sizeof(names) / sizeof(names[0]);
+  std::size_t col[n];
+  for (int k = 0; k < n; ++k) col[k] = t.column(names[k]);
   std::vector<OedometerRecord> out;
-  for (long row = 2; std::getline(in, line); ++row) {
-    std::vector<std::string> cells;
-    std::stringstream r(line);
-    for (std::string c; std::getline(r, c, ',');) cells.push_back(c);
-    double v[7];
-    for (int k = 0; k < 7; ++k) {
-      const std::string cell = col[k] < cells.size() ? cells[col[k]] : "";
+  for (std::size_t row = 0; row < t.rows.size(); ++row) {
+    const long line = static_cast<long>(row) + 2;
+    double v[n];
+    for (int k = 0; k < n; ++k) {
+      const std::string& cell = t.rows[row][col[k]];
       char* end = nullptr;
       v[k] = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || end != cell.c_str() + cell.size()) throw InputError(path, row, names[k], "not a number: \"" + cell + "\"");
+      if (cell.empty() || end != cell.c_str() + cell.size()) throw InputError(path, line, names[k], "not a number: \"" + cell + "\"");
     }
-    if (v[6] != 0 && v[6] != 1 && v[6] != 2 && v[6] != 3) throw InputError(path, row, "branch_id", "must be 0, 1, 2 or 3 (load, hold, unload, reload)");
+    if (v[7] != 0 && v[7] != 1 && v[7] != 2 && v[7] != 3)
+      throw InputError(path, line, "branch_id", "must be 0, 1, 2 or 3 (load, hold, unload, reload)");
     OedometerRecord q;
-    q.time = v[0], q.height = v[1], q.sigma_v = v[2], q.void_ratio = v[3], q.max_depth = v[4], q.inertial = v[5];
-    q.branch = static_cast<OedometerBranch>(static_cast<int>(v[6]));
+    q.time = v[0], q.height = v[1], q.sigma_v = v[2], q.sigma_h = v[3], q.void_ratio = v[4], q.max_depth = v[5];
+    q.inertial = v[6], q.branch = static_cast<OedometerBranch>(static_cast<int>(v[7]));
     out.push_back(q);
   }
   return out;

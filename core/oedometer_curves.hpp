@@ -35,9 +35,9 @@ CurveDifference compare_curves(const std::vector<OedometerRecord>& a, const std:
 double quasi_static_stress(double speed, double height, double diameter, double density, double limit);
 
 // The records of an oedometer run's timeseries.csv (the columns it needs, by
-// name: time_s, height_m, sigma_v_Pa, void_ratio, max_depth_m,
-// inertial_number, branch). InputError (file, line, column) if a column is
-// missing or a cell is not a number.
+// name: time_s, height_m, sigma_v_Pa, sigma_h_Pa, void_ratio, max_depth_m,
+// inertial_number, branch_id; the rest of a record stays 0). InputError
+// (file, line, column) if a column is missing or a cell is not a number.
 std::vector<OedometerRecord> read_oedometer_series(const std::string& path);
 
 }  // namespace sg

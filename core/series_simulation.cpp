@@ -1,16 +1,15 @@
 #include "core/series_simulation.hpp"
 
 #include "core/config.hpp"
+#include "core/oedometer_curves.hpp"
 #include "core/process_pool.hpp"
 #include "core/run_output.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <numbers>
-#include <sstream>
 
 namespace sg {
 
@@ -75,34 +74,14 @@ void compress_packing(const DepositionConfig& dep, const OedometerConfig& oedo, 
 }
 
 SimCurve read_curve(const std::string& dir) {
-  const std::string path = dir + "/timeseries.csv";
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "timeseries", "cannot read the simulated curve");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> head;
-  {
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) head.push_back(c);
-  }
-  auto col = [&](const char* name) {
-    const auto it = std::find(head.begin(), head.end(), name);
-    if (it == head.end()) throw InputError(path, 1, name, "column missing");
-    return static_cast<std::size_t>(it - head.begin());
-  };
-  const std::size_t is = col("sigma_v_Pa"), ie = col("void_ratio"), ih = col("sigma_h_Pa");
   SimCurve c;
   double top = 0;
-  while (std::getline(in, line)) {
-    std::vector<double> v;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::strtod(cell.c_str(), nullptr));
-    if (v.size() < head.size()) continue;
-    if (!(v[is] > top)) continue;  // upper envelope of the loading
-    top = v[is];
-    c.sigma_v.push_back(v[is]);
-    c.void_ratio.push_back(v[ie]);
-    c.sigma_h.push_back(v[ih]);
+  for (const OedometerRecord& q : read_oedometer_series(dir + "/timeseries.csv")) {
+    if (!(q.sigma_v > top)) continue;  // upper envelope of the loading
+    top = q.sigma_v;
+    c.sigma_v.push_back(q.sigma_v);
+    c.void_ratio.push_back(q.void_ratio);
+    c.sigma_h.push_back(q.sigma_h);
   }
   return c;
 }

@@ -74,23 +74,26 @@ std::string error_of(const std::string& path) {
 }
 
 TEST(OedometerCurves, ReadsTheColumnsByNameAndNamesABadCell) {
-  const std::string head = "time_s,height_m,sigma_v_Pa,K0,void_ratio,max_depth_m,inertial_number,branch_id,branch\n";
-  const std::string ok = write("sg_curves_ok.csv", head + "0.1,0.8,1000,0.5,0.4,1e-4,nan,0,load\n0.2,0.79,2000,0.5,0.39,2e-4,1e-3,2,unload\n");
+  const std::string head = "time_s,height_m,sigma_v_Pa,sigma_h_Pa,void_ratio,max_depth_m,inertial_number,branch_id,branch\n";
+  const std::string ok = write("sg_curves_ok.csv", head + "0.1,0.8,1000,500,0.4,1e-4,nan,0,load\n0.2,0.79,2000,900,0.39,2e-4,1e-3,2,unload\n");
   const std::vector<OedometerRecord> r = read_oedometer_series(ok);
   ASSERT_EQ(r.size(), 2u);
   EXPECT_EQ(r[1].sigma_v, 2000);
   EXPECT_EQ(r[1].void_ratio, 0.39);
   EXPECT_EQ(r[1].height, 0.79);
+  EXPECT_EQ(r[1].sigma_h, 900);
   EXPECT_EQ(r[1].branch, OedometerBranch::unload);
   EXPECT_TRUE(std::isnan(r[0].inertial));
 
   const std::string no_col = write("sg_curves_nocol.csv", "time_s,height_m,sigma_v_Pa,void_ratio\n0,1,2,3\n");
-  EXPECT_EQ(error_of(no_col), no_col + ":1: max_depth_m: column missing: not an oedometer timeseries.csv");
-  const std::string bad = write("sg_curves_bad.csv", head + "0.1,0.8,1000,0.5,0.4,1e-4,0,0,load\n0.2,0.79,2kPa,0.5,0.39,0,0,0,load\n");
+  EXPECT_EQ(error_of(no_col), no_col + ":1: sigma_h_Pa: column missing");
+  const std::string ragged = write("sg_curves_ragged.csv", head + "0.1,0.8,1000\n");
+  EXPECT_EQ(error_of(ragged), ragged + ":2: row has a different number of columns");
+  const std::string bad = write("sg_curves_bad.csv", head + "0.1,0.8,1000,500,0.4,1e-4,0,0,load\n0.2,0.79,2kPa,900,0.39,0,0,0,load\n");
   EXPECT_EQ(error_of(bad), bad + ":3: sigma_v_Pa: not a number: \"2kPa\"");
-  const std::string branch = write("sg_curves_branch.csv", head + "0.1,0.8,1000,0.5,0.4,1e-4,0,7,load\n");
+  const std::string branch = write("sg_curves_branch.csv", head + "0.1,0.8,1000,500,0.4,1e-4,0,7,load\n");
   EXPECT_EQ(error_of(branch), branch + ":2: branch_id: must be 0, 1, 2 or 3 (load, hold, unload, reload)");
-  EXPECT_EQ(error_of("/nonexistent/timeseries.csv"), "/nonexistent/timeseries.csv: file: cannot read the oedometer's timeseries.csv");
+  EXPECT_EQ(error_of("/nonexistent/timeseries.csv"), "/nonexistent/timeseries.csv: cannot read the CSV file");
 }
 
 }  // namespace
