@@ -49,18 +49,6 @@ cv::Mat3b panel(const std::string& title, const std::string& xl, const std::stri
 }
 }  // namespace
 
-std::map<std::string, std::vector<double>> read_csv_columns(const std::string& path) {
-  const CsvTable csv = read_csv_table(path);
-  std::map<std::string, std::vector<double>> t;
-  for (const std::vector<std::string>& f : csv.rows)
-    for (std::size_t k = 0; k < f.size(); ++k) {
-      char* end = nullptr;
-      const double v = std::strtod(f[k].c_str(), &end);
-      t[csv.names[k]].push_back(end == f[k].c_str() ? std::nan("") : v);  // a text cell (branch: load) is NaN
-    }
-  return t;
-}
-
 cv::Mat3b deposition_figure(const std::string& csv, double kinetic_limit) {
   const auto t = read_csv_columns(csv);
   const std::vector<double>& time = column(t, "time_s", csv);

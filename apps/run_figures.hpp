@@ -10,10 +10,6 @@
 
 namespace sg::app {
 
-// Columns of a CSV file with one header row, by header name (InputError on
-// a missing file or a ragged row).
-std::map<std::string, std::vector<double>> read_csv_columns(const std::string& path);
-
 // timeseries.csv of `softgrain deposit`: log10 of the kinetic ratio with the
 // equilibrium limit, the convex-hull void ratio and Z against time.
 cv::Mat3b deposition_figure(const std::string& csv_path, double kinetic_limit);

@@ -4,6 +4,8 @@
 #include "geometry/input_error.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -38,6 +40,18 @@ CsvTable read_csv_table(const std::string& path) {
     t.rows.push_back(split(line));
     if (t.rows.back().size() != t.names.size()) throw InputError(path, row, "", "row has a different number of columns");
   }
+  return t;
+}
+
+std::map<std::string, std::vector<double>> read_csv_columns(const std::string& path) {
+  const CsvTable csv = read_csv_table(path);
+  std::map<std::string, std::vector<double>> t;
+  for (const std::vector<std::string>& f : csv.rows)
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      char* end = nullptr;
+      const double v = std::strtod(f[k].c_str(), &end);
+      t[csv.names[k]].push_back(end == f[k].c_str() ? std::nan("") : v);
+    }
   return t;
 }
 

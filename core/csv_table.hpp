@@ -3,6 +3,7 @@
 // header row of column names, comma-separated cells kept as text. Shared by
 // the figures (apps/run_figures), the curve comparison (oedometer_curves) and
 // the diagnosis (series_simulation).
+#include <map>
 #include <string>
 #include <vector>
 
@@ -19,5 +20,9 @@ struct CsvTable {
 // InputError (file, line) if the file cannot be read, is empty or has a row
 // with a different number of cells than the header.
 CsvTable read_csv_table(const std::string& path);
+
+// The table's columns as numbers by header name; a text cell (timeseries.csv's
+// branch: load, unload) is NaN. The errors of read_csv_table.
+std::map<std::string, std::vector<double>> read_csv_columns(const std::string& path);
 
 }  // namespace sg

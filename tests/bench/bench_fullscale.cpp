@@ -41,7 +41,7 @@ bool deposit(const std::string& name, const std::string& work, std::vector<Row>&
 // Presses the packing work/PACKING_deposit with tests/bench/CONFIG into
 // work/RUN (row fullscale_RUN); false if it failed.
 bool oedometer(const std::string& packing, const std::string& config, const std::string& run_name,
-               const std::string& work, std::vector<Row>& rows, double& seconds) {
+               const std::string& work, std::vector<Row>& rows) {
   const std::string dep = work + "/" + packing + "_deposit", oed = work + "/" + run_name;
   std::printf("full scale %s: oedometer (%s) into %s\n", packing.c_str(), config.c_str(), oed.c_str());
   std::fflush(stdout);
@@ -54,16 +54,15 @@ bool oedometer(const std::string& packing, const std::string& config, const std:
                            fmt(": sigma_v %.1f kPa, hull e %.4f, Z %.2f at t2", json_value(oj, "sigma_v_Pa", "t2") / 1e3,
                                json_value(oj, "void_ratio_hull", "t2"), json_value(oj, "z", "t2"))
                      : "failed (rc " + std::to_string(o.code) + "), see " + run_name + ".log"});
-  seconds = o.seconds;
   return ok;
 }
 
 void mixture(const std::string& name, const std::string& work, std::vector<Row>& rows) {
   if (!deposit(name, work, rows)) return;
   const double dep_seconds = rows.back().seconds;
-  double oed_seconds = 0;
-  if (!oedometer(name, "fullscale_oedometer.toml", name + "_oedometer", work, rows, oed_seconds)) return;
-  rows.push_back({"fullscale_" + name + "_total", 2000, 0, dep_seconds + oed_seconds, "deposition + oedometer wall time"});
+  if (!oedometer(name, "fullscale_oedometer.toml", name + "_oedometer", work, rows)) return;
+  rows.push_back({"fullscale_" + name + "_total", 2000, 0, dep_seconds + rows.back().seconds,
+                  "deposition + oedometer wall time"});
 }
 
 // Issue 4's quasi-static check at the paper's scale and speed: the packing
@@ -73,10 +72,11 @@ void mixture(const std::string& name, const std::string& work, std::vector<Row>&
 // the inertial number of the faster run is below 1e-3, and below that stress.
 void quasi_static(const std::string& name, const std::string& work, std::vector<Row>& rows) {
   if (!std::filesystem::exists(work + "/" + name + "_deposit/final.h5") && !deposit(name, work, rows)) return;
-  double fast_s = 0, slow_s = 0;
   const std::string fast_run = name + "_oedometer", slow_run = name + "_oedometer_half";
-  if (!oedometer(name, "fullscale_oedometer.toml", fast_run, work, rows, fast_s)) return;
-  if (!oedometer(name, "fullscale_oedometer_half.toml", slow_run, work, rows, slow_s)) return;
+  if (!oedometer(name, "fullscale_oedometer.toml", fast_run, work, rows)) return;
+  const double fast_s = rows.back().seconds;
+  if (!oedometer(name, "fullscale_oedometer_half.toml", slow_run, work, rows)) return;
+  const double slow_s = rows.back().seconds;
   const std::vector<OedometerRecord> fast = read_oedometer_series(work + "/" + fast_run + "/timeseries.csv");
   const std::vector<OedometerRecord> slow = read_oedometer_series(work + "/" + slow_run + "/timeseries.csv");
   // The seed-001 rigid grains of fullscale_NAME.toml: d = 4 cm, rho = 2650 kg/m^3; piston 5 cm/s.

@@ -20,6 +20,7 @@
 //
 // The compaction-index item of issue 4 (SRM-30 above SRM-0) is NOT met at this
 // scale and stress: see DISABLED_Srm30HasTheLargerCompactionIndex below.
+#include "core/csv_table.hpp"
 #include "core/sweep.hpp"
 #include "support/cli.hpp"
 
@@ -95,25 +96,6 @@ Stats stats(const Study& s, int mix, int mu, const std::string& metric, bool oed
   return p;
 }
 
-// Columns of an oedometer's timeseries.csv; NaN for a text cell.
-std::map<std::string, std::vector<double>> read_columns(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, cell;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  for (std::stringstream h(line); std::getline(h, cell, ',');) names.push_back(cell);
-  std::map<std::string, std::vector<double>> cols;
-  while (std::getline(in, line)) {
-    std::stringstream r(line);
-    for (std::size_t k = 0; k < names.size() && std::getline(r, cell, ','); ++k) {
-      char* end = nullptr;
-      const double v = std::strtod(cell.c_str(), &end);
-      cols[names[k]].push_back(end != cell.c_str() ? v : NAN);  // a text column (branch: load, unload)
-    }
-  }
-  return cols;
-}
-
 const char* kMixture[] = {"SRM-0", "SRM-30"};
 
 TEST(SweepStudy, BothMixturesOverFrictionThenTheOedometer) {
@@ -160,7 +142,7 @@ TEST(SweepStudy, BothMixturesOverFrictionThenTheOedometer) {
     EXPECT_LT(o.metric("oedo_max_depth_over_d"), 0.02) << name;     // the whole run
     EXPECT_TRUE(std::isfinite(o.metric("oedo_dr_t2"))) << name;
 
-    const auto c = read_columns(s.out + "/runs/" + name + "/oedometer/timeseries.csv");
+    const auto c = read_csv_columns(s.out + "/runs/" + name + "/oedometer/timeseries.csv");
     const std::vector<double>&sv = c.at("sigma_v_Pa"), &e = c.at("void_ratio"), &k0 = c.at("K0");
     ASSERT_GT(sv.size(), 50u) << name;
     // The curve: e where sigma_v first reaches 0.5, 1, 2, 5, 8 kPa falls
