@@ -95,7 +95,7 @@ const std::map<std::string, KeyDoc>& docs() {
       {"oedometer:record.permeability_grain_scale", {"-", "grains shrunk about their centroid by this factor for the permeability (a 2D section closes at contacts; 0.8: 2D DEM-fluid convention), in (0, 1]"}},
       {"oedometer:record.permeability_px_per_d50", {"px per d50", "resolution of the pore-network permeability on the first and last rows (docs/permeability.md); 0: off, else 8 to 2000"}},
       {"oedometer:index.stress_min", {"Pa", "compaction-index fit range, lower end; 0 and 0: [final/100, final]"}},
-      {"oedometer:index.stress_max", {"Pa", "compaction-index fit range, upper end (> stress_min)"}},
+      {"oedometer:index.stress_max", {"Pa", "compaction-index fit range, upper end (> stress_min); 0: the final stress"}},
       {"oedometer:safety.max_depth_fraction", {"-", "stop (exit 3) if a penetration exceeds this x d"}},
       {"oedometer:hold.stress", {"Pa", "creep hold: once sigma_v reaches this the piston holds it (servo); 0: no hold"}},
       {"oedometer:hold.duration", {"s", "length of the hold; then loading resumes"}},

@@ -38,6 +38,12 @@ BranchModulus branch_modulus(const std::vector<OedometerRecord>& r, OedometerBra
   return m;
 }
 
+std::pair<double, double> index_range(const OedometerConfig& c, double final_sigma) {
+  const double hi = c.index_stress_max > 0 ? c.index_stress_max : final_sigma;
+  const bool set = c.index_stress_min > 0 || c.index_stress_max > 0;
+  return {set ? c.index_stress_min : final_sigma / 100, hi};
+}
+
 CompactionIndex compaction_index(const std::vector<OedometerRecord>& r, double lo, double hi) {
   CompactionIndex ci;
   ci.stress_min = lo;
@@ -477,8 +483,7 @@ OedometerResult finish(const Session& s, Progress& pr) {
   if (r.stop_reason.empty()) r.stop_reason = "max_time";
   if (r.records.empty()) r.records.push_back(measure(w, s.box, c, pr.h0, s.pk.diameter, s.pk.density));
   const double final_sigma = r.records.back().sigma_v;
-  const double lo = c.index_stress_max > 0 ? c.index_stress_min : final_sigma / 100;
-  const double hi = c.index_stress_max > 0 ? c.index_stress_max : final_sigma;
+  const auto [lo, hi] = index_range(c, final_sigma);
   r.index = compaction_index(r.records, lo, hi);
   if (c.unload_at > 0) {  // the same stress range on every branch of the cycle; virgin: before the unload
     const auto first_unload = std::find_if(r.records.begin(), r.records.end(), [](const OedometerRecord& q) {

@@ -11,6 +11,7 @@
 #include <limits>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sg {
@@ -122,6 +123,10 @@ struct OedometerResult {
 // Least-squares slopes of e against log10(sigma_v) and sigma_v over the
 // records with sigma_min <= sigma_v <= sigma_max.
 CompactionIndex compaction_index(const std::vector<OedometerRecord>& r, double sigma_min, double sigma_max);
+
+// The fit range [Pa] of the config's [index] for a run that ended at
+// final_sigma: stress_max 0 is the final stress; both 0 are [final / 100, final].
+std::pair<double, double> index_range(const OedometerConfig& c, double final_sigma);
 
 // The packing: RUN_DIR/config.toml (the deposition's effective config,
 // rebuilt into a World with the same bodies) and RUN_DIR/final.h5 (their

@@ -96,5 +96,19 @@ TEST(OedometerCurves, ReadsTheColumnsByNameAndNamesABadCell) {
   EXPECT_EQ(error_of("/nonexistent/timeseries.csv"), "/nonexistent/timeseries.csv: cannot read the CSV file");
 }
 
+// The [index] range: each end left at 0 falls back to the run's own stresses,
+// and a set lower end is kept when the upper one is left to the final stress
+// (it was dropped to final / 100 before 2026-12-22).
+TEST(OedometerCurves, IndexRangeFromTheConfig) {
+  OedometerConfig c;
+  EXPECT_EQ(index_range(c, 2e5), std::make_pair(2e3, 2e5));
+  c.index_stress_min = 1e3;
+  EXPECT_EQ(index_range(c, 2e5), std::make_pair(1e3, 2e5));
+  c.index_stress_max = 5e4;
+  EXPECT_EQ(index_range(c, 2e5), std::make_pair(1e3, 5e4));
+  c.index_stress_min = 0;
+  EXPECT_EQ(index_range(c, 2e5), std::make_pair(0.0, 5e4));
+}
+
 }  // namespace
 }  // namespace sg
