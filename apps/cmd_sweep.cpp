@@ -1,6 +1,7 @@
 #include "apps/commands.hpp"
 #include "apps/mpi_farm.hpp"
 #include "apps/run_figures.hpp"
+#include "core/signals.hpp"
 #include "core/sweep.hpp"
 
 #include <cstdio>
@@ -10,7 +11,7 @@ namespace sg::app {
 namespace {
 struct SweepArgs {
   std::string config, out = "runs/sweep";
-  bool force = false, quiet = false, plot = false;
+  bool force = false, quiet = false, plot = false, resume = false;
   int jobs = -1;
 } args;
 }  // namespace
@@ -23,14 +24,18 @@ void add_sweep(CLI::App& app) {
   cmd->add_option("-o,--output", args.out, "directory to create")->capture_default_str();
   cmd->add_option("-j,--jobs", args.jobs, "runs at once (default: sweep.jobs, 0 = one per core)");
   cmd->add_flag("--force", args.force, "overwrite a non-empty output directory");
+  cmd->add_flag("--resume", args.resume,
+                "continue the sweep in the output directory: keep its finished runs, continue the others from "
+                "their checkpoints (docs/sweep.md)");
   cmd->add_flag("-q,--quiet", args.quiet, "no line per finished run on stderr");
   cmd->add_flag("--plot", args.plot, "also write void_ratio.png: mean e +- std against the limits axis (else the first)");
 }
 
 int run_sweep_command() {
   const SweepConfig s = read_sweep_config(args.config);
+  const StopSignals stop;  // SIGINT/SIGTERM: the runs checkpoint and stop, then exit 5 (--resume continues)
   MpiFarm farm(nullptr, nullptr);  // `mpirun -np N softgrain sweep`: the runs spread over N ranks
-  SweepOptions o{args.out, args.force, !args.quiet, args.jobs};
+  SweepOptions o{args.out, args.force, !args.quiet, args.jobs, args.resume};
   o.rank = farm.rank(), o.ranks = farm.ranks(), o.barrier = farm.barrier();
   if (o.ranks > 1 && args.jobs < 0) o.jobs = 1;  // one run per rank unless told otherwise
   const SweepResult r = run_sweep(s, o);

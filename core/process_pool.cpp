@@ -5,6 +5,7 @@
 #endif
 
 #include "core/deposition.hpp"
+#include "core/signals.hpp"
 #include "geometry/input_error.hpp"
 
 #include <fcntl.h>
@@ -12,6 +13,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -20,7 +23,11 @@
 
 namespace sg {
 namespace {
-[[noreturn]] void child(const ProcessTask& t) {
+[[noreturn]] void child(const ProcessTask& t, bool own_group) {
+  // In its own process group a terminal's Ctrl-C reaches the parent only,
+  // which then forwards one SIGTERM: a second signal would end the run
+  // before its checkpoint (core/signals.hpp).
+  if (own_group) ::setpgid(0, 0);
   const int fd = ::open(t.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd >= 0) {
     ::dup2(fd, STDOUT_FILENO);
@@ -36,6 +43,9 @@ namespace {
   } catch (const SimulationError& e) {
     std::fprintf(stderr, "error: simulation stopped: %s\n", e.what());
     code = 3;
+  } catch (const RunInterrupted& e) {  // a stop signal: its checkpoint is written
+    std::fprintf(stderr, "stopped: %s\n", e.what());
+    code = 5;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     code = 1;
@@ -58,20 +68,33 @@ int hardware_jobs() {
 }
 
 std::vector<int> run_processes(const std::vector<ProcessTask>& tasks, int jobs,
-                               const std::function<void(std::size_t, int)>& done) {
+                               const std::function<void(std::size_t, int)>& done, bool forward_stop) {
   std::vector<int> codes(tasks.size(), -1);
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
+  bool forwarded = false;
   std::fflush(nullptr);  // the children must not inherit unflushed parent output
-  while (next < tasks.size() || !running.empty()) {
-    while (next < tasks.size() && static_cast<int>(running.size()) < std::max(1, jobs)) {
+  while ((next < tasks.size() && !stop_requested()) || !running.empty()) {
+    // After a stop signal (StopSignals of the caller) no task starts.
+    while (next < tasks.size() && !stop_requested() && static_cast<int>(running.size()) < std::max(1, jobs)) {
       const pid_t pid = ::fork();
       if (pid < 0) throw std::runtime_error(std::string("cannot start a run process: ") + std::strerror(errno));
-      if (pid == 0) child(tasks[next]);
+      if (pid == 0) child(tasks[next], forward_stop);
+      if (forward_stop) ::setpgid(pid, pid);  // also here: no window before the child's own call
       running[pid] = next++;
     }
+    if (forward_stop && stop_requested() && !forwarded) {
+      for (const auto& kv : running) ::kill(kv.first, SIGTERM);
+      forwarded = true;
+    }
     int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
+    // Forwarding polls (every 20 ms): a signal between the check above and a
+    // blocking wait would leave the children running to their end.
+    const pid_t pid = ::waitpid(-1, &status, forward_stop ? WNOHANG : 0);
+    if (pid == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
     if (pid < 0) {
       if (errno == EINTR) continue;
       throw std::runtime_error(std::string("waiting for run processes: ") + std::strerror(errno));

@@ -1,7 +1,9 @@
 #include "core/sweep.hpp"
 
+#include "core/checkpoint.hpp"
 #include "core/process_pool.hpp"
 #include "core/run_output.hpp"
+#include "core/signals.hpp"
 
 #include <toml++/toml.h>
 
@@ -10,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -110,6 +113,7 @@ using clk = std::chrono::steady_clock;
 std::string exit_text(int code, const std::string& log) {
   const std::string why = last_error(log);
   if (!why.empty()) return why;
+  if (code == 5) return "by a signal; its checkpoint is written and --resume continues it";
   if (code > 128) return "killed by signal " + std::to_string(code - 128);
   return "exit code " + std::to_string(code);
 }
@@ -119,7 +123,7 @@ void classify(SweepOutcome& out, int code, const std::string& dir, const std::st
   out.code = code;
   if (code == 0) out.metrics = read_metrics(dir + "/" + phase + "_metrics.toml", names);
   if (code != 0 || out.metrics.empty()) {
-    out.status = "failed";
+    out.status = code == 5 ? "stopped" : "failed";
     out.message = exit_text(code, dir + "/" + phase + ".log");
   } else if (phase == "deposit" && out.metric("equilibrium") != 1) {
     out.status = "no_equilibrium";
@@ -148,26 +152,52 @@ struct Phase {
   std::string dir(std::size_t i) const { return runs_dir + "/" + res.runs[i].name; }
 };
 
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// How a run's phase starts under --resume: kept (its metrics file reads
+// back: it finished), continued from its newest checkpoint, or run afresh.
+// A kept or continued run must have been made by this very config (the
+// base config may have been edited since): else one error line, nothing runs.
+enum class Restart { fresh, resume, kept };
+
+Restart restart_of(const Phase& p, std::size_t i, const char* phase, const std::vector<std::string>& names,
+                   const std::string& config) {
+  if (!p.o.resume) return Restart::fresh;
+  const std::string run = p.dir(i) + "/" + phase;
+  const bool done = !read_metrics(p.dir(i) + "/" + phase + "_metrics.toml", names).empty();
+  if (!done && CheckpointStore(run + "/checkpoints").files().empty()) return Restart::fresh;
+  if (read_text(run + "/config.toml").compare(0, config.size(), config) != 0)
+    throw InputError(run + "/config.toml", 0, "",
+                     "differs from the config this sweep gives the run (was its base config edited?); "
+                     "--force starts the sweep again");
+  return done ? Restart::kept : Restart::resume;
+}
+
 // Runs this rank's share of `tasks` (index i of task k: which[k]) and
 // leaves each exit code in runs/NAME/PHASE.status; after the barrier every
-// rank reads every run's outcome from the files, so all ranks agree.
+// rank reads the outcome of every run in `all` (the tasks' and the runs
+// kept by --resume) from the files, so all ranks agree.
 void run_share(Phase& p, const char* phase, const std::vector<ProcessTask>& tasks,
-               const std::vector<std::size_t>& which, std::vector<SweepOutcome>& outs,
-               const std::vector<std::string>& names, const char* key) {
+               const std::vector<std::size_t>& which, const std::vector<std::size_t>& all,
+               std::vector<SweepOutcome>& outs, const std::vector<std::string>& names, const char* key) {
   std::vector<ProcessTask> mine;
   std::vector<std::size_t> mine_i;
   for (std::size_t k = 0; k < tasks.size(); ++k)
     if (static_cast<int>(k % p.o.ranks) == p.o.rank) mine.push_back(tasks[k]), mine_i.push_back(which[k]);
   std::size_t done = 0;
-  run_processes(mine, p.jobs, [&](std::size_t k, int code) {
+  const auto ended = [&](std::size_t k, int code) {
     const std::size_t i = mine_i[k];
     write_file_atomic(p.dir(i) + "/" + phase + ".status", std::to_string(code) + "\n");
     SweepOutcome o;
     classify(o, code, p.dir(i), phase, names);
     progress(p.o, phase, ++done, mine.size(), p.res.runs[i].name, o, key, p.t0);
-  });
+  };
+  run_processes(mine, p.jobs, ended, true);  // a stop signal reaches each run once: it checkpoints (--resume)
   p.o.barrier();
-  for (std::size_t i : which) {
+  for (std::size_t i : all) {
     std::ifstream in(p.dir(i) + "/" + phase + ".status");
     int code = -1;
     if (!(in >> code)) code = -1;
@@ -177,25 +207,61 @@ void run_share(Phase& p, const char* phase, const std::vector<ProcessTask>& task
   }
 }
 
+// A --resume task continues its run from the newest checkpoint; one that
+// cannot be continued (e.g. every checkpoint rejected) starts again, and
+// its log says why.
+template <class Fresh, class Continue>
+auto continue_or_fresh(bool from_checkpoint, const Fresh& fresh, const Continue& resume) {
+  if (from_checkpoint) try {
+      return resume();
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "warning: cannot continue this run (%s): running it again from the start\n", e.what());
+    }
+  return fresh();
+}
+
+// Under --resume, a kept run's outcome is read from its files; its status
+// file is written here in case the sweep stopped between its end and that.
+void keep(const Phase& p, std::size_t i, const char* phase) {
+  if (p.o.rank == 0) write_file_atomic(p.dir(i) + "/" + phase + ".status", "0\n");
+}
+
+void report_resume(const Phase& p, const char* phase, std::size_t kept, std::size_t resumed, std::size_t runs) {
+  if (p.o.resume && p.o.progress && p.o.rank == 0)
+    std::fprintf(stderr, "sweep: resuming the %s: %zu of %zu finished before (kept), %zu continue from a checkpoint\n",
+                 phase, kept, runs, resumed);
+}
+
 void deposit_phase(Phase& p) {
   std::vector<ProcessTask> tasks;
-  std::vector<std::size_t> which;
+  std::vector<std::size_t> which, all;
+  std::size_t kept = 0, resumed = 0;
   for (std::size_t i = 0; i < p.res.runs.size(); ++i) {
     const std::string dir = p.dir(i);
-    if (p.o.rank == 0) fs::create_directories(dir);
     const SweepRun& r = p.res.runs[i];
-    tasks.push_back({[&r, dir, threads = p.s.threads] {
+    all.push_back(i);
+    const Restart how = restart_of(p, i, "deposit", deposit_metric_names(), to_toml(r.config));
+    if (how == Restart::kept) {
+      keep(p, i, "deposit"), ++kept;
+      continue;
+    }
+    resumed += how == Restart::resume;
+    if (p.o.rank == 0) fs::create_directories(dir);
+    tasks.push_back({[&r, dir, threads = p.s.threads, from_checkpoint = how == Restart::resume] {
                        set_threads(threads);
-                       const DepositionResult d = run_deposition(r.config, {dir + "/deposit", true, false});
+                       const DepositionResult d = continue_or_fresh(
+                           from_checkpoint, [&] { return run_deposition(r.config, {dir + "/deposit", true, false}); },
+                           [&] { return resume_deposition({dir + "/deposit", true, false, true}); });
                        write_metrics(dir + "/deposit_metrics.toml", deposit_metrics(d, r.config.diameter));
                        return 0;
                      },
                      dir + "/deposit.log"});
     which.push_back(i);
   }
-  p.o.barrier();  // the run directories exist
-  p.res.deposit.assign(tasks.size(), {});
-  run_share(p, "deposit", tasks, which, p.res.deposit, deposit_metric_names(), "e_hull");
+  report_resume(p, "depositions", kept, resumed, all.size());
+  p.o.barrier();  // the run directories exist; every rank has decided what to rerun
+  p.res.deposit.assign(all.size(), {});
+  run_share(p, "deposit", tasks, which, all, p.res.deposit, deposit_metric_names(), "e_hull");
 }
 
 std::vector<int> group_of(const SweepRun& r, int axis) {
@@ -257,7 +323,8 @@ bool oedometer_wanted(const SweepConfig& s, const SweepRun& r) {
 
 void oedometer_phase(Phase& p) {
   std::vector<ProcessTask> tasks;
-  std::vector<std::size_t> which;
+  std::vector<std::size_t> which, all;
+  std::size_t kept = 0, resumed = 0;
   p.res.oedometer.assign(p.res.runs.size(), {});
   for (std::size_t i = 0; i < p.res.runs.size(); ++i) {
     const SweepRun& r = p.res.runs[i];
@@ -278,23 +345,57 @@ void oedometer_phase(Phase& p) {
       c.measure = p.s.limits_measure;
     }
     const std::string dir = p.dir(i);
-    tasks.push_back({[c, dir, d = r.config.diameter, threads = p.s.threads] {
+    all.push_back(i);
+    const Restart how = restart_of(p, i, "oedometer", oedometer_metric_names(), to_toml(c) + "\n");
+    if (how == Restart::kept) {
+      keep(p, i, "oedometer"), ++kept;
+      continue;
+    }
+    resumed += how == Restart::resume;
+    tasks.push_back({[c, dir, d = r.config.diameter, threads = p.s.threads, from_checkpoint = how == Restart::resume] {
                        set_threads(threads);
-                       const OedometerResult o = run_oedometer(c, dir + "/deposit", {dir + "/oedometer", true, false});
+                       const OedometerResult o = continue_or_fresh(
+                           from_checkpoint, [&] { return run_oedometer(c, dir + "/deposit", {dir + "/oedometer", true, false}); },
+                           [&] { return resume_oedometer({dir + "/oedometer", true, false, true}); });
                        write_metrics(dir + "/oedometer_metrics.toml", oedometer_metrics(o, d));
                        return 0;
                      },
                      dir + "/oedometer.log"});
     which.push_back(i);
   }
-  run_share(p, "oedometer", tasks, which, p.res.oedometer, oedometer_metric_names(), "oedo_index_log");
+  report_resume(p, "oedometers", kept, resumed, all.size());
+  p.o.barrier();  // every rank has decided what to rerun before any run starts
+  run_share(p, "oedometer", tasks, which, all, p.res.oedometer, oedometer_metric_names(), "oedo_index_log");
+}
+}  // namespace
+
+namespace {
+// --resume continues only the sweep that made out_dir: its sweep.toml is
+// this sweep's effective config.
+void check_resumable(const SweepConfig& s, const SweepOptions& o) {
+  const std::string file = o.out_dir + "/sweep.toml";
+  if (o.force) throw InputError(o.out_dir, 0, "--resume", "cannot be given with --force");
+  if (!fs::is_regular_file(file)) throw InputError(o.out_dir, 0, "--resume", "no sweep.toml: not a sweep's output directory");
+  if (read_text(file) != to_toml(s))
+    throw InputError(file, 0, "--resume", "differs from the effective config of " + s.source +
+                                              ": only the sweep that made this directory can be resumed");
+}
+// A stop signal (the command's StopSignals) ends the sweep after its running
+// runs have written their checkpoints, before the tables: they would be
+// partial.
+void stop_if_requested(const SweepConfig& s, const SweepOptions& o) {
+  if (stop_requested())
+    throw RunInterrupted("the sweep was stopped by a signal; its finished runs and checkpoints are in " + o.out_dir +
+                         "/runs: continue it with `softgrain sweep " + s.source + " -o " + o.out_dir + " --resume`");
 }
 }  // namespace
 
 SweepResult run_sweep(const SweepConfig& s, const SweepOptions& o) {
   SweepResult res;
   res.runs = expand_sweep(s);
-  if (o.rank == 0) {
+  if (o.resume) {
+    check_resumable(s, o);
+  } else if (o.rank == 0) {
     const RunDirectory out(o.out_dir, o.force);
     std::error_code ec;
     fs::remove(out.file("snapshots"), ec);  // made by RunDirectory; a sweep's snapshots are in its runs
@@ -303,8 +404,10 @@ SweepResult run_sweep(const SweepConfig& s, const SweepOptions& o) {
   const int jobs = o.jobs >= 0 ? o.jobs : s.jobs;
   Phase p{s, o, res, o.out_dir + "/runs", jobs > 0 ? jobs : hardware_jobs(), clk::now()};
   deposit_phase(p);
+  stop_if_requested(s, o);
   res.limits = sweep_limits(s, res);
   if (s.oedometer) oedometer_phase(p);
+  stop_if_requested(s, o);
   res.wall_seconds = std::chrono::duration<double>(clk::now() - p.t0).count();
   if (o.rank != 0) return res;
   const std::string dir = o.out_dir + "/";

@@ -43,6 +43,10 @@ struct SweepOptions {
   bool force = false;
   bool progress = true;  // one line on stderr per finished run
   int jobs = -1;         // overrides sweep.jobs when >= 0
+  // Continue out_dir, a sweep stopped before its end (docs/sweep.md,
+  // "Resuming"): finished runs are kept, runs with a checkpoint continue
+  // from it, the others start again.
+  bool resume = false;
   // Task farming over processes on several machines (MPI, apps/mpi_farm):
   // this process runs the runs with index % ranks == rank; barrier() waits
   // for every rank (the output directory is on a shared file system); rank 0

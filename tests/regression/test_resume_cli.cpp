@@ -52,14 +52,14 @@ std::string config() {
   return path;
 }
 
-// softgrain deposit CONFIG -o DIR -q in the background, output to DIR.log.
-pid_t spawn_deposit(const std::string& cfg, const std::string& dir) {
+// softgrain COMMAND CONFIG -o DIR -q in the background, output to DIR.log.
+pid_t spawn_softgrain(const std::string& command, const std::string& cfg, const std::string& dir) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   const std::string log = dir + ".log";
   posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<std::string> args = {SOFTGRAIN_BINARY, "deposit", cfg, "-o", dir, "-q"};
+  std::vector<std::string> args = {SOFTGRAIN_BINARY, command, cfg, "-o", dir, "-q"};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -112,7 +112,7 @@ TEST(ResumeCli, SigtermThenResumeEqualsTheUninterruptedRun) {
   ASSERT_TRUE(reference().code == 0 || reference().code == 4);
   const std::string dir = tmp("term");
   fs::remove_all(dir);
-  const pid_t pid = spawn_deposit(config(), dir);
+  const pid_t pid = spawn_softgrain("deposit", config(), dir);
   ASSERT_TRUE(wait_for_checkpoint(dir, pid)) << "the run ended before it could be interrupted";
   kill(pid, SIGTERM);
   EXPECT_EQ(wait_exit(pid), 5) << slurp(dir + ".log");
@@ -131,13 +131,38 @@ TEST(ResumeCli, ASecondSignalExitsAtOnceAndTheRunStillResumes) {
   ASSERT_TRUE(reference().code == 0 || reference().code == 4);
   const std::string dir = tmp("twice");
   fs::remove_all(dir);
-  const pid_t pid = spawn_deposit(config(), dir);
+  const pid_t pid = spawn_softgrain("deposit", config(), dir);
   ASSERT_TRUE(wait_for_checkpoint(dir, pid)) << "the run ended before it could be interrupted";
   kill(pid, SIGINT);
   kill(pid, SIGTERM);
   const int code = wait_exit(pid);
   EXPECT_TRUE(code == 128 + SIGTERM || code == 128 + SIGINT) << code << ": " << slurp(dir + ".log");
   expect_resume_matches(dir);
+}
+
+// `softgrain sweep` stopped by SIGTERM to its own process only (as `kill PID`
+// sends it): it starts no further run, forwards one SIGTERM to its running
+// runs, which checkpoint, and exits 5 with the command that continues it;
+// `--resume` then ends the run exactly as the straight deposition.
+TEST(ResumeCli, SigtermStopsASweepAndResumeFinishesItsRunExactly) {
+  ASSERT_TRUE(reference().code == 0 || reference().code == 4);
+  const std::string sweep = tmp("sweep.toml"), out = tmp("sweep");
+  std::ofstream(sweep) << "[sweep]\nbase = \"" << config() << "\"\nseeds = [5]\n[grid]\n\"contact.mu\" = [0.5]\n";
+  fs::remove_all(out);
+  const std::string run = out + "/runs/mu0.5_seed5";
+  const pid_t pid = spawn_softgrain("sweep", sweep, out);
+  ASSERT_TRUE(wait_for_checkpoint(run + "/deposit", pid)) << "the run ended before it could be interrupted";
+  kill(pid, SIGTERM);
+  EXPECT_EQ(wait_exit(pid), 5) << slurp(out + ".log");
+  EXPECT_NE(slurp(out + ".log").find("continue it with `softgrain sweep " + sweep + " -o " + out + " --resume`"),
+            std::string::npos)
+      << slurp(out + ".log");
+  EXPECT_EQ(slurp(run + "/deposit.log").rfind("stopped: interrupted by signal 15 at step ", 0), 0u);
+  EXPECT_FALSE(fs::exists(out + "/sweep.csv")) << "a stopped sweep writes no partial tables";
+  const sg::test::CliResult r = run_cli("sweep " + sweep + " -o " + out + " --resume -q");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(hash_of(run + "/deposit"), reference().hash);  // run.seed 5, mu 0.5: the reference's config
+  EXPECT_TRUE(slurp(run + "/deposit/timeseries.csv") == reference().series) << "timeseries.csv differs";
 }
 
 }  // namespace

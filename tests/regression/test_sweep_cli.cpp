@@ -99,3 +99,69 @@ TEST(SweepCli, MpiSweepOfFourRunsMatchesTheLocalSweep) {
   EXPECT_NE(slurp(farm + "/runs.csv").find("max_depth_fraction1e-07_seed2,1e-07,2,failed,"), std::string::npos);
 }
 }  // namespace
+
+namespace {
+// A sweep stopped partway is continued with `--resume` (docs/sweep.md,
+// "Resuming"). The stopped state is made by hand from a straight sweep: one
+// deposition loses its end (metrics, status, final.h5, summary.json and its
+// newest checkpoint: as if killed after an older checkpoint), one oedometer
+// never ran. The resumed sweep keeps the finished deposition untouched,
+// continues the other from its checkpoint and runs the oedometer; sweep.csv
+// (no wall times) and the continued run's final.h5 equal the straight
+// sweep's, since a resume continues bit for bit (docs/checkpoints.md).
+TEST(SweepCli, ResumeKeepsFinishedRunsAndContinuesTheOthers) {
+  const std::string base_text =
+      "[run]\nmax_time = 0.6\ncheckpoint_interval = 0.05\n[box]\nwidth = 0.2\nheight = 0.3\n"
+      "[grains]\ncount = 6\ndiameter = 0.04\n[equilibrium]\nkinetic_ratio = 1e-3\nunbalanced_ratio = 0.05\n";
+  write("tiny4.toml", base_text);
+  write("tiny4_oedo.toml",
+        "[stop]\ne_min = 0.1\ne_max = 0.9\nrelative_density = 0.99\nmax_stress = 2000.0\n"
+        "[record]\ncheckpoint_interval = 0\n");
+  const std::string cfg = write("resume.toml",
+                                "[sweep]\nbase = \"tiny4.toml\"\nseeds = [1]\njobs = 2\n[grid]\n"
+                                "\"contact.mu\" = [0.1, 0.5]\n[oedometer]\nconfig = \"tiny4_oedo.toml\"\n"
+                                "at = { \"contact.mu\" = 0.5 }\n");
+  const std::string straight = tmp("resume_straight"), stopped = tmp("resume_stopped");
+  fs::remove_all(straight);
+  fs::remove_all(stopped);
+  const sg::test::CliResult a = sg::test::run_cli("sweep " + cfg + " -o " + straight + " -q");
+  ASSERT_EQ(a.code, 0) << a.out;
+  fs::copy(straight, stopped, fs::copy_options::recursive);
+  const std::string cut = stopped + "/runs/mu0.1_seed1", kept = stopped + "/runs/mu0.5_seed1";
+  for (const char* f : {"/deposit_metrics.toml", "/deposit.status", "/deposit/final.h5", "/deposit/summary.json"})
+    fs::remove(cut + f);
+  std::vector<fs::path> cps;
+  for (const auto& e : fs::directory_iterator(cut + "/deposit/checkpoints")) cps.push_back(e.path());
+  ASSERT_EQ(cps.size(), 2u);  // the newest two are kept: the end and one before it
+  fs::remove(std::max(cps[0], cps[1]));  // step_<12 digits>.h5: the larger name is the newer
+  for (const char* f : {"/oedometer_metrics.toml", "/oedometer.status"}) fs::remove(kept + f);
+  fs::remove_all(kept + "/oedometer");
+  for (const char* f : {"/runs.csv", "/sweep.csv", "/summary.json"}) fs::remove(stopped + f);
+  const auto kept_time = fs::last_write_time(kept + "/deposit/final.h5");
+
+  const sg::test::CliResult b = sg::test::run_cli("sweep " + cfg + " -o " + stopped + " --resume");
+  ASSERT_EQ(b.code, 0) << b.out;
+  EXPECT_NE(b.out.find("resuming the depositions: 1 of 2 finished before (kept), 1 continue from a checkpoint"),
+            std::string::npos)
+      << b.out;
+  EXPECT_NE(b.out.find("resuming the oedometers: 0 of 1 finished before (kept), 0 continue"), std::string::npos);
+  EXPECT_EQ(slurp(stopped + "/sweep.csv"), slurp(straight + "/sweep.csv"));
+  EXPECT_EQ(slurp(cut + "/deposit/final.h5"), slurp(straight + "/runs/mu0.1_seed1/deposit/final.h5"));
+  EXPECT_EQ(fs::last_write_time(kept + "/deposit/final.h5"), kept_time);  // not run again
+  EXPECT_TRUE(fs::exists(kept + "/oedometer/summary.json"));
+
+  // Only the sweep that made the directory, and only its configs, resume.
+  const std::string other = write("resume2.toml", slurp(cfg) + "\n");  // another source, so another sweep.toml
+  const sg::test::CliResult c = sg::test::run_cli("sweep " + other + " -o " + stopped + " --resume");
+  EXPECT_EQ(c.code, 2);
+  EXPECT_NE(c.out.find("error: " + stopped + "/sweep.toml"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("only the sweep that made this directory can be resumed"), std::string::npos) << c.out;
+  write("tiny4.toml", base_text + "[contact]\nkn = 2e8\n");  // the base edited after the runs
+  const sg::test::CliResult d = sg::test::run_cli("sweep " + cfg + " -o " + stopped + " --resume");
+  EXPECT_EQ(d.code, 2);
+  EXPECT_NE(d.out.find("was its base config edited?"), std::string::npos) << d.out;
+  EXPECT_EQ(sg::test::run_cli("sweep " + cfg + " -o " + stopped + " --resume --force").code, 2);
+  EXPECT_EQ(sg::test::run_cli("sweep " + cfg + " -o " + tmp("resume_none") + " --resume").code, 2);
+  EXPECT_FALSE(fs::exists(tmp("resume_none")));
+}
+}  // namespace
