@@ -627,8 +627,8 @@ DepositionResult run_loop(Session& s, Progress pr) {
       }
     }
     if (c.checkpoint_interval > 0 && w.time() >= pr.next_checkpoint) {
+      pr.next_checkpoint += c.checkpoint_interval;  // first: a resume from it must not save it again
       save_checkpoint(s, pr);
-      pr.next_checkpoint += c.checkpoint_interval;
     }
     // A stop request ends the run here unless it is about to end anyway.
     const bool hook = s.o.stop_after_steps > 0 && w.step_count() >= s.o.stop_after_steps;

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace {
@@ -101,6 +102,12 @@ TEST(SweepCli, MpiSweepOfFourRunsMatchesTheLocalSweep) {
 }  // namespace
 
 namespace {
+std::set<std::string> checkpoint_names(const std::string& run) {
+  std::set<std::string> n;
+  for (const auto& e : fs::directory_iterator(run + "/deposit/checkpoints")) n.insert(e.path().filename().string());
+  return n;
+}
+
 // A sweep stopped partway is continued with `--resume` (docs/sweep.md,
 // "Resuming"). The stopped state is made by hand from a straight sweep: one
 // deposition loses its end (metrics, status, final.h5, summary.json and its
@@ -147,6 +154,8 @@ TEST(SweepCli, ResumeKeepsFinishedRunsAndContinuesTheOthers) {
   EXPECT_NE(b.out.find("resuming the oedometers: 0 of 1 finished before (kept), 0 continue"), std::string::npos);
   EXPECT_EQ(slurp(stopped + "/sweep.csv"), slurp(straight + "/sweep.csv"));
   EXPECT_EQ(slurp(cut + "/deposit/final.h5"), slurp(straight + "/runs/mu0.1_seed1/deposit/final.h5"));
+  // The continued run saves no second checkpoint of the step it resumed from.
+  EXPECT_EQ(checkpoint_names(cut), checkpoint_names(straight + "/runs/mu0.1_seed1"));
   EXPECT_EQ(fs::last_write_time(kept + "/deposit/final.h5"), kept_time);  // not run again
   EXPECT_TRUE(fs::exists(kept + "/oedometer/summary.json"));
 
