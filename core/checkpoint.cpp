@@ -433,6 +433,13 @@ ProtocolState read_checkpoint(const std::string& path, World& w) {
 
 CheckpointStore::CheckpointStore(std::string dir) : dir_(std::move(dir)) {}
 
+CheckpointStore fresh_checkpoints(const RunDirectory& dir) {
+  std::error_code ec;
+  std::filesystem::remove_all(dir.file("checkpoints"), ec);
+  if (ec) throw InputError(dir.file("checkpoints"), 0, "", "cannot remove the checkpoints of an earlier run: " + ec.message());
+  return CheckpointStore(dir.file("checkpoints"));
+}
+
 std::string CheckpointStore::save(const World& w, const ProtocolState& p) const {
   std::error_code ec;
   fs::create_directories(dir_, ec);

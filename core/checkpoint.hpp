@@ -15,6 +15,7 @@
 // two, so a checkpoint cut short by a kill or a full disk never replaces
 // the last complete one. Reading treats the file as hostile and rejects it
 // (InputError) unless the restored state hashes to the value stored with it.
+#include "core/run_output.hpp"
 #include "core/world.hpp"
 
 #include <cstdint>
@@ -69,6 +70,11 @@ class CheckpointStore {
  private:
   std::string dir_;
 };
+
+// The checkpoint store of a fresh run in dir: an earlier run's checkpoints
+// there (an output directory reused with --force) are removed first, since
+// the store keeps the newest two by step and would drop the new run's.
+CheckpointStore fresh_checkpoints(const RunDirectory& dir);
 
 // The one-line messages of a run stopped early, shared by the protocols:
 // after a blow-up, its diagnosis and the newest good checkpoint kept (or

@@ -647,7 +647,7 @@ DepositionResult run_deposition(const DepositionConfig& c, const RunOptions& o) 
   RunDirectory dir(o.out_dir, o.force);
   const std::string config = to_toml(c);
   dir.write("config.toml", config);
-  Session s{w, c, o, dir, CheckpointStore(dir.file("checkpoints")), config, t0, std::nullopt};
+  Session s{w, c, o, dir, fresh_checkpoints(dir), config, t0, std::nullopt};
   Progress pr;
   pr.series = timeseries_header();
   pr.next_check = c.min_time;

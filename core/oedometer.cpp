@@ -595,7 +595,7 @@ OedometerResult run_oedometer(const OedometerConfig& c, const std::string& packi
   const std::string config = to_toml(c) + "\n" + packing_line + fs::absolute(packing_dir).lexically_normal().string() + "\n";
   dir.write("config.toml", config);
   write_snapshot(w, dir.file("snapshots/t1.h5"));
-  Session s{w, c, pk, box, o, dir, CheckpointStore(dir.file("checkpoints")), config, packing_dir, weight_of(w), t0};
+  Session s{w, c, pk, box, o, dir, fresh_checkpoints(dir), config, packing_dir, weight_of(w), t0};
   Progress pr;
   pr.h0 = w.walls()[box.lid].a.y() - box.base;
   pr.series = csv_header();

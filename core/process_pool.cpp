@@ -9,6 +9,7 @@
 #include "geometry/input_error.hpp"
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,11 +24,17 @@
 
 namespace sg {
 namespace {
-[[noreturn]] void child(const ProcessTask& t, bool own_group) {
-  // In its own process group a terminal's Ctrl-C reaches the parent only,
-  // which then forwards one SIGTERM: a second signal would end the run
-  // before its checkpoint (core/signals.hpp).
-  if (own_group) ::setpgid(0, 0);
+[[noreturn]] void child(const ProcessTask& t, bool forward_stop, pid_t parent) {
+  if (forward_stop) {
+    // In its own process group a terminal's Ctrl-C reaches the parent only,
+    // which then forwards one SIGTERM; a repeat from it is not the second
+    // signal that ends a run before its checkpoint (core/signals.hpp). If
+    // the parent dies, the run gets one SIGTERM too, and checkpoints.
+    ::setpgid(0, 0);
+    accept_forwarded_stop(parent);
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::raise(SIGTERM);  // it died before the prctl
+  }
   const int fd = ::open(t.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd >= 0) {
     ::dup2(fd, STDOUT_FILENO);
@@ -73,13 +80,14 @@ std::vector<int> run_processes(const std::vector<ProcessTask>& tasks, int jobs,
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
   bool forwarded = false;
+  const pid_t self = ::getpid();
   std::fflush(nullptr);  // the children must not inherit unflushed parent output
   while ((next < tasks.size() && !stop_requested()) || !running.empty()) {
     // After a stop signal (StopSignals of the caller) no task starts.
     while (next < tasks.size() && !stop_requested() && static_cast<int>(running.size()) < std::max(1, jobs)) {
       const pid_t pid = ::fork();
       if (pid < 0) throw std::runtime_error(std::string("cannot start a run process: ") + std::strerror(errno));
-      if (pid == 0) child(tasks[next], forward_stop);
+      if (pid == 0) child(tasks[next], forward_stop, self);
       if (forward_stop) ::setpgid(pid, pid);  // also here: no window before the child's own call
       running[pid] = next++;
     }
@@ -87,6 +95,7 @@ std::vector<int> run_processes(const std::vector<ProcessTask>& tasks, int jobs,
       for (const auto& kv : running) ::kill(kv.first, SIGTERM);
       forwarded = true;
     }
+    if (running.empty()) continue;  // a stop came between the checks: nothing to wait for
     int status = 0;
     // Forwarding polls (every 20 ms): a signal between the check above and a
     // blocking wait would leave the children running to their end.

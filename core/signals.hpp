@@ -7,6 +7,8 @@
 //
 // The flag is the one process-wide variable of the libraries: a signal
 // handler can reach nothing else.
+#include <sys/types.h>
+
 #include <stdexcept>
 
 namespace sg {
@@ -22,6 +24,9 @@ class StopSignals {
 };
 
 bool stop_requested();     // a first signal has arrived
+// In a run process whose parent forwards its stop request (core/process_pool):
+// a further signal from `parent` is not a second request.
+void accept_forwarded_stop(pid_t parent);
 int stop_signal();         // which one (0: none)
 void clear_stop_request(); // tests
 

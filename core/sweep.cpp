@@ -157,6 +157,29 @@ std::string read_text(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+// The next line of an effective config but its "# source:" comment (the
+// same file may be named by another path); false at the end.
+bool config_line(std::istream& in, std::string& line) {
+  while (std::getline(in, line))
+    if (line.rfind("# source:", 0) != 0) return true;
+  return false;
+}
+
+// Where a stored effective config first differs from the one made now (""
+// if nowhere); prefix: the stored file may go on after it (the oedometer's
+// "# packing:" line).
+std::string first_difference(const std::string& stored, const std::string& now, bool prefix = false) {
+  std::istringstream a(stored), b(now);
+  std::string x, y;
+  for (;;) {
+    const bool more_a = config_line(a, x), more_b = config_line(b, y);
+    if (!more_b && (prefix || !more_a)) return "";
+    if (!more_a) x = "(end)";
+    if (!more_b) y = "(end)";
+    if (!more_a || !more_b || x != y) return "'" + x + "' there, '" + y + "' now";
+  }
+}
+
 // How a run's phase starts under --resume: kept (its metrics file reads
 // back: it finished), continued from its newest checkpoint, or run afresh.
 // A kept or continued run must have been made by this very config (the
@@ -169,10 +192,11 @@ Restart restart_of(const Phase& p, std::size_t i, const char* phase, const std::
   const std::string run = p.dir(i) + "/" + phase;
   const bool done = !read_metrics(p.dir(i) + "/" + phase + "_metrics.toml", names).empty();
   if (!done && CheckpointStore(run + "/checkpoints").files().empty()) return Restart::fresh;
-  if (read_text(run + "/config.toml").compare(0, config.size(), config) != 0)
+  const std::string diff = first_difference(read_text(run + "/config.toml"), config, true);
+  if (!diff.empty())
     throw InputError(run + "/config.toml", 0, "",
-                     "differs from the config this sweep gives the run (was its base config edited?); "
-                     "--force starts the sweep again");
+                     "differs from the config this sweep gives the run (" + diff +
+                         "; was its base config edited?); --force starts the sweep again");
   return done ? Restart::kept : Restart::resume;
 }
 
@@ -376,15 +400,30 @@ void check_resumable(const SweepConfig& s, const SweepOptions& o) {
   const std::string file = o.out_dir + "/sweep.toml";
   if (o.force) throw InputError(o.out_dir, 0, "--resume", "cannot be given with --force");
   if (!fs::is_regular_file(file)) throw InputError(o.out_dir, 0, "--resume", "no sweep.toml: not a sweep's output directory");
-  if (read_text(file) != to_toml(s))
-    throw InputError(file, 0, "--resume", "differs from the effective config of " + s.source +
-                                              ": only the sweep that made this directory can be resumed");
+  const std::string diff = first_difference(read_text(file), to_toml(s));
+  if (!diff.empty())
+    throw InputError(file, 0, "--resume", "differs from the effective config of " + s.source + " (" + diff +
+                                              "): only the sweep that made this directory can be resumed");
 }
 // A stop signal (the command's StopSignals) ends the sweep after its running
 // runs have written their checkpoints, before the tables: they would be
 // partial.
+// Collective over MPI ranks: each rank marks its stop in runs/ before the
+// barrier, and every rank stops if any is marked (a rank that went on
+// alone would wait at the next barrier for ever).
+std::string stop_mark(const SweepOptions& o, int rank) { return o.out_dir + "/runs/.stop_rank" + std::to_string(rank); }
+
+void clear_stop_marks(const SweepOptions& o) {
+  std::error_code ec;
+  for (int r = 0; r < o.ranks; ++r) fs::remove(stop_mark(o, r), ec);
+}
+
 void stop_if_requested(const SweepConfig& s, const SweepOptions& o) {
-  if (stop_requested())
+  if (stop_requested()) write_file_atomic(stop_mark(o, o.rank), "stop\n");
+  o.barrier();
+  bool any = false;
+  for (int r = 0; r < o.ranks; ++r) any = any || fs::exists(stop_mark(o, r));
+  if (any)
     throw RunInterrupted("the sweep was stopped by a signal; its finished runs and checkpoints are in " + o.out_dir +
                          "/runs: continue it with `softgrain sweep " + s.source + " -o " + o.out_dir + " --resume`");
 }
@@ -395,6 +434,7 @@ SweepResult run_sweep(const SweepConfig& s, const SweepOptions& o) {
   res.runs = expand_sweep(s);
   if (o.resume) {
     check_resumable(s, o);
+    if (o.rank == 0) clear_stop_marks(o);  // of the stop being resumed; before the first barrier
   } else if (o.rank == 0) {
     const RunDirectory out(o.out_dir, o.force);
     std::error_code ec;

@@ -211,7 +211,7 @@ std::string to_toml(const SweepConfig& s) {
   std::ostringstream o;
   o.precision(17);
   o << "# softgrain sweep: effective configuration\n# source: " << s.source << "\n\n[sweep]\nbase = \""
-    << (s.base.empty() ? "" : fs::absolute(s.base).string()) << "\"\nseeds = [";
+    << (s.base.empty() ? "" : fs::absolute(s.base).lexically_normal().string()) << "\"\nseeds = [";
   for (std::size_t i = 0; i < s.seeds.size(); ++i) o << (i ? ", " : "") << s.seeds[i];
   o << "]\ngrains = " << s.grains << "\njobs = " << s.jobs << "\nthreads = " << s.threads << "\n\n[grid]\n";
   for (const SweepAxis& a : s.grid) o << '"' << a.key << "\" = " << a.values << "\n";

@@ -52,8 +52,16 @@ std::string config() {
   return path;
 }
 
-// softgrain COMMAND CONFIG -o DIR -q in the background, output to DIR.log.
-pid_t spawn_softgrain(const std::string& command, const std::string& cfg, const std::string& dir) {
+// softgrain COMMAND CONFIG -o DIR -q in the background, output to DIR.log;
+// own_group: as a shell's job, in a process group of its own (pgid = pid).
+pid_t spawn_softgrain(const std::string& command, const std::string& cfg, const std::string& dir,
+                      bool own_group = false) {
+  posix_spawnattr_t at;
+  posix_spawnattr_init(&at);
+  if (own_group) {
+    posix_spawnattr_setflags(&at, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&at, 0);
+  }
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   const std::string log = dir + ".log";
@@ -64,8 +72,9 @@ pid_t spawn_softgrain(const std::string& command, const std::string& cfg, const 
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = -1;
-  EXPECT_EQ(posix_spawn(&pid, SOFTGRAIN_BINARY, &fa, nullptr, argv.data(), environ), 0);
+  EXPECT_EQ(posix_spawn(&pid, SOFTGRAIN_BINARY, &fa, &at, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&at);
   return pid;
 }
 
@@ -143,7 +152,8 @@ TEST(ResumeCli, ASecondSignalExitsAtOnceAndTheRunStillResumes) {
 // `softgrain sweep` stopped by SIGTERM to its own process only (as `kill PID`
 // sends it): it starts no further run, forwards one SIGTERM to its running
 // runs, which checkpoint, and exits 5 with the command that continues it;
-// `--resume` then ends the run exactly as the straight deposition.
+// `--resume` then continues the run (not afresh: its log would say so) to
+// the straight deposition's end, bit for bit.
 TEST(ResumeCli, SigtermStopsASweepAndResumeFinishesItsRunExactly) {
   ASSERT_TRUE(reference().code == 0 || reference().code == 4);
   const std::string sweep = tmp("sweep.toml"), out = tmp("sweep");
@@ -161,8 +171,44 @@ TEST(ResumeCli, SigtermStopsASweepAndResumeFinishesItsRunExactly) {
   EXPECT_FALSE(fs::exists(out + "/sweep.csv")) << "a stopped sweep writes no partial tables";
   const sg::test::CliResult r = run_cli("sweep " + sweep + " -o " + out + " --resume -q");
   EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(slurp(run + "/deposit.log").find("cannot continue"), std::string::npos) << slurp(run + "/deposit.log");
   EXPECT_EQ(hash_of(run + "/deposit"), reference().hash);  // run.seed 5, mu 0.5: the reference's config
   EXPECT_TRUE(slurp(run + "/deposit/timeseries.csv") == reference().series) << "timeseries.csv differs";
+}
+
+// Ctrl-C at a terminal: SIGINT to the sweep's whole process group. The runs
+// are in groups of their own, so each gets the one SIGTERM the sweep sends
+// on, not a second signal that would end it before its checkpoint.
+TEST(ResumeCli, CtrlCOfASweepLeavesEachRunACheckpoint) {
+  const std::string sweep = tmp("sweep.toml"), out = tmp("sweep");
+  std::ofstream(sweep) << "[sweep]\nbase = \"" << config() << "\"\nseeds = [5, 6]\njobs = 2\n";
+  fs::remove_all(out);
+  const pid_t pid = spawn_softgrain("sweep", sweep, out, true);
+  for (const char* run : {"/runs/seed5", "/runs/seed6"})
+    ASSERT_TRUE(wait_for_checkpoint(out + run + "/deposit", pid)) << "the runs ended before they could be interrupted";
+  kill(-pid, SIGINT);
+  EXPECT_EQ(wait_exit(pid), 5) << slurp(out + ".log");
+  for (const char* run : {"/runs/seed5", "/runs/seed6"})
+    EXPECT_EQ(slurp(out + run + "/deposit.log").rfind("stopped: interrupted by signal 15 at step ", 0), 0u) << run;
+  const sg::test::CliResult r = run_cli("sweep " + sweep + " -o " + out + " --resume -q");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(hash_of(out + "/runs/seed5/deposit"), reference().hash);
+}
+
+// A fresh run into a directory reused with --force starts without the old
+// run's checkpoints: the store keeps the newest two by step, and would
+// otherwise drop each new one in favour of the old run's later steps.
+TEST(ResumeCli, AForcedRerunDropsTheOldRunsCheckpoints) {
+  const std::string dir = tmp("forced");
+  fs::remove_all(dir);
+  ASSERT_EQ(run_cli("deposit " + config() + " -o " + dir + " -q").code, reference().code);
+  const std::string shorter = tmp("short.toml");
+  std::ofstream(shorter) << "[run]\nseed = 5\nmax_time = 0.1\ncheckpoint_interval = 0.02\n"
+                            "[box]\nwidth = 0.4\nheight = 0.6\n[grains]\ncount = 30\ndisk_fraction = 0.2\n";
+  ASSERT_EQ(run_cli("deposit " + shorter + " -o " + dir + " -q --force").code, 4);  // no equilibrium by 0.1 s
+  const std::vector<std::string> files = sg::CheckpointStore(dir + "/checkpoints").files();
+  ASSERT_EQ(files.size(), 2u);
+  for (const std::string& f : files) EXPECT_LT(f, dir + "/checkpoints/step_000000004000.h5") << f;  // 0.1 s: ~3300 steps
 }
 
 }  // namespace

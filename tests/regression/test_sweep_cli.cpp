@@ -102,6 +102,15 @@ TEST(SweepCli, MpiSweepOfFourRunsMatchesTheLocalSweep) {
 }  // namespace
 
 namespace {
+// As if the run had been killed after its older checkpoint: its newest one
+// (of the two kept) goes; step_<12 digits>.h5, so the larger name is newer.
+void cut_newest_checkpoint(const std::string& run_dir) {
+  std::vector<fs::path> cps;
+  for (const auto& e : fs::directory_iterator(run_dir + "/checkpoints")) cps.push_back(e.path());
+  ASSERT_EQ(cps.size(), 2u) << run_dir;  // the newest two are kept: the end and one before it
+  fs::remove(std::max(cps[0], cps[1]));
+}
+
 std::set<std::string> checkpoint_names(const std::string& run) {
   std::set<std::string> n;
   for (const auto& e : fs::directory_iterator(run + "/deposit/checkpoints")) n.insert(e.path().filename().string());
@@ -110,12 +119,14 @@ std::set<std::string> checkpoint_names(const std::string& run) {
 
 // A sweep stopped partway is continued with `--resume` (docs/sweep.md,
 // "Resuming"). The stopped state is made by hand from a straight sweep: one
-// deposition loses its end (metrics, status, final.h5, summary.json and its
-// newest checkpoint: as if killed after an older checkpoint), one oedometer
-// never ran. The resumed sweep keeps the finished deposition untouched,
-// continues the other from its checkpoint and runs the oedometer; sweep.csv
-// (no wall times) and the continued run's final.h5 equal the straight
-// sweep's, since a resume continues bit for bit (docs/checkpoints.md).
+// deposition and the other's oedometer lose their end (metrics, status, the
+// final files and the newest checkpoint: as if killed after an older
+// checkpoint), and the first one's oedometer never ran. The resumed sweep
+// keeps the finished deposition untouched, continues the two cut runs from
+// their checkpoints (not afresh: their logs would say so) and runs the
+// missing oedometer; sweep.csv (no wall times) and the continued run's
+// final.h5 equal the straight sweep's, since a resume continues bit for bit
+// (docs/checkpoints.md).
 TEST(SweepCli, ResumeKeepsFinishedRunsAndContinuesTheOthers) {
   const std::string base_text =
       "[run]\nmax_time = 0.6\ncheckpoint_interval = 0.05\n[box]\nwidth = 0.2\nheight = 0.3\n"
@@ -123,11 +134,10 @@ TEST(SweepCli, ResumeKeepsFinishedRunsAndContinuesTheOthers) {
   write("tiny4.toml", base_text);
   write("tiny4_oedo.toml",
         "[stop]\ne_min = 0.1\ne_max = 0.9\nrelative_density = 0.99\nmax_stress = 2000.0\n"
-        "[record]\ncheckpoint_interval = 0\n");
+        "[record]\ncheckpoint_interval = 0.01\n");
   const std::string cfg = write("resume.toml",
                                 "[sweep]\nbase = \"tiny4.toml\"\nseeds = [1]\njobs = 2\n[grid]\n"
-                                "\"contact.mu\" = [0.1, 0.5]\n[oedometer]\nconfig = \"tiny4_oedo.toml\"\n"
-                                "at = { \"contact.mu\" = 0.5 }\n");
+                                "\"contact.mu\" = [0.1, 0.5]\n[oedometer]\nconfig = \"tiny4_oedo.toml\"\n");
   const std::string straight = tmp("resume_straight"), stopped = tmp("resume_stopped");
   fs::remove_all(straight);
   fs::remove_all(stopped);
@@ -137,12 +147,11 @@ TEST(SweepCli, ResumeKeepsFinishedRunsAndContinuesTheOthers) {
   const std::string cut = stopped + "/runs/mu0.1_seed1", kept = stopped + "/runs/mu0.5_seed1";
   for (const char* f : {"/deposit_metrics.toml", "/deposit.status", "/deposit/final.h5", "/deposit/summary.json"})
     fs::remove(cut + f);
-  std::vector<fs::path> cps;
-  for (const auto& e : fs::directory_iterator(cut + "/deposit/checkpoints")) cps.push_back(e.path());
-  ASSERT_EQ(cps.size(), 2u);  // the newest two are kept: the end and one before it
-  fs::remove(std::max(cps[0], cps[1]));  // step_<12 digits>.h5: the larger name is the newer
-  for (const char* f : {"/oedometer_metrics.toml", "/oedometer.status"}) fs::remove(kept + f);
-  fs::remove_all(kept + "/oedometer");
+  cut_newest_checkpoint(cut + "/deposit");
+  for (const char* f : {"/oedometer_metrics.toml", "/oedometer.status"}) fs::remove(cut + f), fs::remove(kept + f);
+  fs::remove_all(cut + "/oedometer");
+  for (const char* f : {"/snapshots/t2.h5", "/summary.json"}) fs::remove(kept + "/oedometer" + f);
+  cut_newest_checkpoint(kept + "/oedometer");
   for (const char* f : {"/runs.csv", "/sweep.csv", "/summary.json"}) fs::remove(stopped + f);
   const auto kept_time = fs::last_write_time(kept + "/deposit/final.h5");
 
@@ -151,20 +160,31 @@ TEST(SweepCli, ResumeKeepsFinishedRunsAndContinuesTheOthers) {
   EXPECT_NE(b.out.find("resuming the depositions: 1 of 2 finished before (kept), 1 continue from a checkpoint"),
             std::string::npos)
       << b.out;
-  EXPECT_NE(b.out.find("resuming the oedometers: 0 of 1 finished before (kept), 0 continue"), std::string::npos);
+  EXPECT_NE(b.out.find("resuming the oedometers: 0 of 2 finished before (kept), 1 continue from a checkpoint"),
+            std::string::npos)
+      << b.out;
+  EXPECT_EQ(slurp(cut + "/deposit.log").find("cannot continue"), std::string::npos);
+  EXPECT_EQ(slurp(kept + "/oedometer.log").find("cannot continue"), std::string::npos);
   EXPECT_EQ(slurp(stopped + "/sweep.csv"), slurp(straight + "/sweep.csv"));
   EXPECT_EQ(slurp(cut + "/deposit/final.h5"), slurp(straight + "/runs/mu0.1_seed1/deposit/final.h5"));
   // The continued run saves no second checkpoint of the step it resumed from.
   EXPECT_EQ(checkpoint_names(cut), checkpoint_names(straight + "/runs/mu0.1_seed1"));
   EXPECT_EQ(fs::last_write_time(kept + "/deposit/final.h5"), kept_time);  // not run again
   EXPECT_TRUE(fs::exists(kept + "/oedometer/summary.json"));
+  EXPECT_TRUE(fs::exists(cut + "/oedometer/summary.json"));
 
-  // Only the sweep that made the directory, and only its configs, resume.
-  const std::string other = write("resume2.toml", slurp(cfg) + "\n");  // another source, so another sweep.toml
+  // The same sweep file by another path resumes (all kept); another sweep does not.
+  const std::string same = fs::path(cfg).parent_path().string() + "/./resume.toml";
+  EXPECT_EQ(sg::test::run_cli("sweep " + same + " -o " + stopped + " --resume -q").code, 0);
+  std::string more = slurp(cfg);
+  more.replace(more.find("seeds = [1]"), 11, "seeds = [1, 2]");
+  const std::string other = write("resume2.toml", more);
   const sg::test::CliResult c = sg::test::run_cli("sweep " + other + " -o " + stopped + " --resume");
   EXPECT_EQ(c.code, 2);
   EXPECT_NE(c.out.find("error: " + stopped + "/sweep.toml"), std::string::npos) << c.out;
-  EXPECT_NE(c.out.find("only the sweep that made this directory can be resumed"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("('seeds = [1]' there, 'seeds = [1, 2]' now): only the sweep that made this directory"),
+            std::string::npos)
+      << c.out;
   write("tiny4.toml", base_text + "[contact]\nkn = 2e8\n");  // the base edited after the runs
   const sg::test::CliResult d = sg::test::run_cli("sweep " + cfg + " -o " + stopped + " --resume");
   EXPECT_EQ(d.code, 2);
