@@ -170,10 +170,6 @@ std::uint64_t fnv1a(const std::string& bytes, std::size_t from) {
   return h;
 }
 
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 // The tag goes into the user block of the image in memory, before any byte
 // reaches the disk.
@@ -184,7 +180,7 @@ void seal(std::string& bytes) {
 }
 
 void check_seal(const std::string& path) {
-  const std::string bytes = read_all(path);
+  const std::string bytes = read_file_bytes(path);
   const std::string tag(seal_tag);
   need(bytes.size() > seal_size && bytes.compare(0, tag.size(), tag) == 0, path, "",
        "not a sealed softgrain checkpoint (truncated or damaged)");

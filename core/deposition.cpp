@@ -672,8 +672,7 @@ DepositionResult resume_deposition(const RunOptions& o) {
   const auto [path, state] = store.restore_latest(w, rejected);
   for (const std::string& why : rejected)
     std::fprintf(stderr, "warning: checkpoint rejected: %s; using an older one\n", why.c_str());
-  std::ifstream in(cfg, std::ios::binary);
-  const std::string config((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string config = read_file_bytes(cfg);
   if (state.protocol != "deposit") input_error(path, "protocol", "a " + state.protocol + " checkpoint, not a deposit one");
   if (config_fixed_part(state.config) != config_fixed_part(config))
     input_error(cfg, "", "differs from the configuration of checkpoint " + path +

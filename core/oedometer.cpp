@@ -566,10 +566,6 @@ World packed_with_piston(const std::string& packing_dir, const OedometerConfig& 
 
 constexpr const char* packing_line = "# packing: ";
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 // The packing the run started from, as config.toml names it.
 std::string packing_of(const std::string& config, const std::string& file) {
@@ -613,7 +609,7 @@ OedometerResult resume_oedometer(const RunOptions& o) {
   const std::string cfg = o.out_dir + "/config.toml";
   if (!fs::is_regular_file(cfg, ec)) throw InputError(o.out_dir, 0, "", "no config.toml: not an oedometer run directory");
   const OedometerConfig c = read_oedometer_config(cfg);
-  const std::string config = read_text(cfg);
+  const std::string config = read_file_bytes(cfg);
   const std::string packing = packing_of(config, cfg);
   DepositionConfig pk;
   Box box;

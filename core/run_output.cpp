@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 namespace sg {
 namespace fs = std::filesystem;
@@ -65,6 +67,11 @@ RunDirectory::RunDirectory(const std::string& dir, bool force) : dir_(dir) {
     throw InputError(dir, 0, "", std::string("output directory is not writable: ") + e.what());
   }
   fs::remove(probe, ec);
+}
+
+std::string read_file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 void RunDirectory::write(const std::string& name, const std::string& content) const {

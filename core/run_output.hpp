@@ -23,6 +23,10 @@ class RunDirectory {
   std::string dir_;
 };
 
+// The whole file as bytes ("" if it cannot be read): configs and
+// checkpoints read back by the run commands.
+std::string read_file_bytes(const std::string& path);
+
 // Writes path.tmp and renames it onto path; a failed write (a full disk)
 // removes path.tmp, leaves an older file at path as it was, and throws
 // std::runtime_error naming path and the system's reason. durable: fsync

@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -152,10 +151,6 @@ struct Phase {
   std::string dir(std::size_t i) const { return runs_dir + "/" + res.runs[i].name; }
 };
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 // The next line of an effective config but its "# source:" comment (the
 // same file may be named by another path); false at the end.
@@ -192,7 +187,7 @@ Restart restart_of(const Phase& p, std::size_t i, const char* phase, const std::
   const std::string run = p.dir(i) + "/" + phase;
   const bool done = !read_metrics(p.dir(i) + "/" + phase + "_metrics.toml", names).empty();
   if (!done && CheckpointStore(run + "/checkpoints").files().empty()) return Restart::fresh;
-  const std::string diff = first_difference(read_text(run + "/config.toml"), config, true);
+  const std::string diff = first_difference(read_file_bytes(run + "/config.toml"), config, true);
   if (!diff.empty())
     throw InputError(run + "/config.toml", 0, "",
                      "differs from the config this sweep gives the run (" + diff +
@@ -400,7 +395,7 @@ void check_resumable(const SweepConfig& s, const SweepOptions& o) {
   const std::string file = o.out_dir + "/sweep.toml";
   if (o.force) throw InputError(o.out_dir, 0, "--resume", "cannot be given with --force");
   if (!fs::is_regular_file(file)) throw InputError(o.out_dir, 0, "--resume", "no sweep.toml: not a sweep's output directory");
-  const std::string diff = first_difference(read_text(file), to_toml(s));
+  const std::string diff = first_difference(read_file_bytes(file), to_toml(s));
   if (!diff.empty())
     throw InputError(file, 0, "--resume", "differs from the effective config of " + s.source + " (" + diff +
                                               "): only the sweep that made this directory can be resumed");
