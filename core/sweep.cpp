@@ -151,7 +151,6 @@ struct Phase {
   std::string dir(std::size_t i) const { return runs_dir + "/" + res.runs[i].name; }
 };
 
-
 // The next line of an effective config but its "# source:" comment (the
 // same file may be named by another path); false at the end.
 bool config_line(std::istream& in, std::string& line) {
@@ -386,9 +385,7 @@ void oedometer_phase(Phase& p) {
   p.o.barrier();  // every rank has decided what to rerun before any run starts
   run_share(p, "oedometer", tasks, which, all, p.res.oedometer, oedometer_metric_names(), "oedo_index_log");
 }
-}  // namespace
 
-namespace {
 // --resume continues only the sweep that made out_dir: its sweep.toml is
 // this sweep's effective config.
 void check_resumable(const SweepConfig& s, const SweepOptions& o) {
@@ -400,12 +397,12 @@ void check_resumable(const SweepConfig& s, const SweepOptions& o) {
     throw InputError(file, 0, "--resume", "differs from the effective config of " + s.source + " (" + diff +
                                               "): only the sweep that made this directory can be resumed");
 }
+
 // A stop signal (the command's StopSignals) ends the sweep after its running
 // runs have written their checkpoints, before the tables: they would be
-// partial.
-// Collective over MPI ranks: each rank marks its stop in runs/ before the
-// barrier, and every rank stops if any is marked (a rank that went on
-// alone would wait at the next barrier for ever).
+// partial. Collective over MPI ranks: each rank marks its stop in runs/
+// before a barrier, and every rank stops if any is marked (a rank that went
+// on alone would wait at the next barrier for ever).
 std::string stop_mark(const SweepOptions& o, int rank) { return o.out_dir + "/runs/.stop_rank" + std::to_string(rank); }
 
 void clear_stop_marks(const SweepOptions& o) {
