@@ -193,6 +193,10 @@ TEST(SweepStudy, BothMixturesOverFrictionThenTheOedometer) {
 // 0.020) comes from the rubber's deformation at the stresses of Dr 0.8, where
 // our contacts sink 3-7% of d (docs/reproduction.md). So the check asks for a
 // difference beyond one standard error of the difference of the means.
+// A higher stress does not help at this size (session 14): loaded to 100 kPa
+// with k_n = 1e10 (every contact within 1.7% of d), SRM-0 0.0315 +- 0.0047,
+// SRM-30 0.041 +- 0.025 (one seed collapses). That is 0.010 apart against a
+// standard error of 0.015, and about 7 packings per mixture would be needed.
 TEST(SweepStudy, DISABLED_Srm30HasTheLargerCompactionIndex) {
   const Study& s = study();
   const Stats c0 = stats(s, 0, 1, "oedo_index_log", true), c30 = stats(s, 1, 1, "oedo_index_log", true);
