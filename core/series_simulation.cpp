@@ -56,6 +56,11 @@ OedometerConfig series_oedometer(const Series& s, const DepositionConfig& dep) {
   c.max_strain = 0.6;
   c.output_interval = 2e-4 * s.protocol.height / s.protocol.piston_speed;  // [s] a row per 2e-4 of strain
   c.max_time = 0.6 * s.protocol.height / s.protocol.piston_speed + 1;
+  // A diagnosis reads only the e(sigma_v) curve of timeseries.csv: the
+  // pore-network permeability of the first and last rows (a fifth of a
+  // 100-disc run's wall time) and the interval checkpoints are not needed.
+  c.permeability_px_per_d50 = 0;
+  c.checkpoint_interval = 0;
   return c;
 }
 
