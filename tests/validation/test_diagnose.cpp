@@ -23,10 +23,10 @@ namespace {
 
 // All-disc samples with soft contacts (fast, and compressible enough that
 // the mechanisms move e by more than the noise): d = 2 cm, 30% size spread.
-std::string disc_model(double wall_mu) {
+std::string disc_model(double wall_mu, double kn = 2e7) {
   std::ostringstream o;
   o << "[run]\nmax_time = 3.0\n[grains]\nrigid_shape = \"disk\"\n"
-       "[contact]\nkn = 2e7\nkt = 2e7\nmu = 0.1\ndisk_contact_length = 0.01\n"
+       "[contact]\nkn = " << kn << "\nkt = " << kn << "\nmu = 0.1\ndisk_contact_length = 0.01\n"
        "[contact.wall]\nmu = " << wall_mu << "\n[safety]\nmax_depth_fraction = 0.3\n";
   return o.str();
 }
@@ -72,28 +72,44 @@ void expect_found(const std::string& report, const std::string& mechanism, const
   EXPECT_NEAR(got / hidden, 1.0, 0.3);
 }
 
-// The three-aspect-ratio disc dataset of the wall-friction test; hidden:
-// the mechanism (empty: none).
-SyntheticSpec aspect_ratio_dataset(const ParamSet& hidden, std::uint64_t seed) {
+// The loading of a three-aspect-ratio dataset: contact stiffness of the
+// discs [Pa/m], measured stress range [Pa] and piston speed [m/s].
+// Calibration on H/W = 0.5 and 3; with_hw20: a fourth series, H/W = 2,
+// held out with H/W = 1.
+struct Design {
+  double kn, lo, hi, speed;
+  bool with_hw20 = false;
+  int evaluations = 20;
+};
+// The null test's: soft contacts, 1-10 kPa.
+constexpr Design kSoft{2e7, 1000, 10000, 0.01};
+
+// The three-aspect-ratio disc dataset of the null and wall-friction tests;
+// hidden: the mechanism (empty: none).
+SyntheticSpec aspect_ratio_dataset(const ParamSet& hidden, std::uint64_t seed, const Design& g) {
   SyntheticSpec spec;
-  spec.config_toml = disc_model(0.01);
+  spec.config_toml = disc_model(0.01, g.kn);
   spec.hidden = hidden;
   spec.noise = 0.002;  // [-] on e
   spec.seed = seed;
   spec.specimens = 4;  // the mean of 4 tests per series
-  // H/W = 0.5, 1 and 2 at 64-128 grains; the middle one is held out.
-  spec.series.push_back({"hw05", oedometer(0.32, 0.16, 0.01), log_stresses(1000, 10000, 9)});
-  spec.series.push_back({"hw10", oedometer(0.16, 0.16, 0.01), log_stresses(1000, 10000, 9)});
-  spec.series.push_back({"hw30", oedometer(0.14, 0.42, 0.01), log_stresses(1000, 10000, 9)});
+  // H/W = 0.5, 1 and 3 (and 2) at 64-150 grains; the calibration split is
+  // in diagnose() below.
+  spec.series.push_back({"hw05", oedometer(0.32, 0.16, g.speed), log_stresses(g.lo, g.hi, 9)});
+  spec.series.push_back({"hw10", oedometer(0.16, 0.16, g.speed), log_stresses(g.lo, g.hi, 9)});
+  spec.series.push_back({"hw30", oedometer(0.14, 0.42, g.speed), log_stresses(g.lo, g.hi, 9)});
+  if (g.with_hw20) spec.series.push_back({"hw20", oedometer(0.14, 0.28, g.speed), log_stresses(g.lo, g.hi, 9)});
   return spec;
 }
 
-CliResult diagnose(const std::string& dir, const std::string& manifest, const std::string& candidates) {
-  std::ofstream(dir + "/base.toml") << disc_model(0.01);
-  std::ofstream(dir + "/model.toml") << "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [5e6, 1e8]\n"
-                                        "[calibration]\nseries = [\"hw05\", \"hw30\"]\n"
-                                        "[diagnose]\ncandidates = [" << candidates << "]\n"
-                                        "samples = 4\nmax_evaluations = 20\n";
+// kn is free over [kn / 4, 5 kn] of the design's.
+CliResult diagnose(const std::string& dir, const std::string& manifest, const std::string& candidates, const Design& g) {
+  std::ofstream(dir + "/base.toml") << disc_model(0.01, g.kn);
+  std::ofstream(dir + "/model.toml") << "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [" << g.kn / 4 << ", "
+                                     << 5 * g.kn << "]\n"
+                                     << "[calibration]\nseries = [\"hw05\", \"hw30\"]\n"
+                                     << "[diagnose]\ncandidates = [" << candidates << "]\n"
+                                     << "samples = 4\nmax_evaluations = " << g.evaluations << "\n";
   const CliResult r = run_cli("diagnose " + manifest + " --model " + dir + "/model.toml -o " + dir + "/out --force");
   std::printf("%s\n", r.out.c_str());
   return r;
@@ -101,8 +117,8 @@ CliResult diagnose(const std::string& dir, const std::string& manifest, const st
 
 TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
   const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_null").string();
-  const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset({}, 11), dir);
-  const CliResult r = diagnose(dir, manifest, "\"wall_friction\"");
+  const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset({}, 11, kSoft), dir);
+  const CliResult r = diagnose(dir, manifest, "\"wall_friction\"", kSoft);
   ASSERT_EQ(r.code, 0);
   const std::string report = read_text(dir + "/out/report.json");
   std::printf("[null] gain of the wall-friction extension %.1f%%\n", 100 * json_number(report, "\"wall_friction\": {", "gain_held_out"));
@@ -110,23 +126,45 @@ TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
   EXPECT_NE(read_text(dir + "/out/report.md").find("no discrepancy found"), std::string::npos);
 }
 
-// DISABLED: not met yet (docs/discrepancy.md, "Status"). Last run (4
-// specimens per series, samples = 4, 536 simulations, 452 s): wall friction
-// ranks first by signature (share 0.22) but its extension reaches mu_w 0.16
-// for a hidden 0.43 (held-out gain 30%, dBIC -2.9), and rolling resistance,
-// tested second, is named instead (gain 41%, dBIC -14.5): a wrong cause.
-// The calibration SSE of the extension is flat over mu_w 0.16-0.38 (0.0024
-// to 0.0034, the baseline 0.0034), far above the null test's noise floor:
-// frictional walls make the compression of 64-150 discs stick-slip, so the
-// packing-to-packing scatter grows with the very effect to be found.
+// DISABLED: not met yet (docs/discrepancy.md, "Status"). The packing-to-
+// packing scatter of the compression is as large as the effect to be found.
+// Session 11, soft design (kSoft, calibrated on H/W 0.5 and 3): mu_w 0.16
+// recovered for a hidden 0.43 and rolling resistance named instead, a wrong
+// cause. At 1-10 kPa the 0.42 m sample's own weight (about 9 kPa at its
+// base) is as large as the piston stress, and e(1 kPa) - e(10 kPa) at H/W 3
+// falls by 0.028 from mu_w 0.01 to 0.43, against a packing scatter of 0.03.
+// Session 14, this stiffer design (k_n 2e8, 10-100 kPa, 3 cm/s). For four
+// packings, e(10 kPa) - e(100 kPa) at mu_w 0.01 and 0.43 is:
+//   H/W 3   0.118 +- 0.011 and 0.079 +- 0.010;
+//   H/W 1   0.141 +- 0.013 and 0.127 +- 0.016;
+//   H/W 0.5 0.123 +- 0.018 and 0.126 +- 0.006.
+// Three diagnoses were run with it, and none names wall friction:
+//   - calibrated on H/W 0.5 and 3, H/W 1 held out, 20 evaluations (440
+//     simulations, 554 s). The baseline's k_n of 2.46e8 absorbs the effect,
+//     and its held-out RMSE of 0.0030 is at the noise floor. The extension
+//     reaches mu_w 0.13, still moving, when its evaluations run out.
+//   - calibrated on H/W 0.5 and 2, H/W 1 and 3 held out, 30 evaluations
+//     (616 simulations, 630 s). The baseline's k_n of 2.04e8 is right, and
+//     its held-out RMSE of 0.013 shows the misfit (mean residual -0.010 at
+//     H/W 3). The four H/W 2 specimens of the data happen to show no effect
+//     (mean residual +0.0002), so the extension stays at mu_w 0.01.
+//   - calibrated on H/W 0.5 and 3, H/W 1 and 2 held out, 30 evaluations
+//     (this test; 712 simulations, 668 s). The extension's calibration SSE
+//     is rough near mu_w 0.12-0.15 (2.7e-4 to 3.6e-4 between neighbouring
+//     points) and it ends at mu_w 0.13. The held-out RMSE is 0.0086 against
+//     the baseline's 0.0085.
+// Passing needs about four times the specimens per series (scatter / 2),
+// which is well beyond the `make test` budget.
+constexpr Design kStiff{2e8, 10000, 100000, 0.03, true, 30};
+
 TEST(Diagnose, DISABLED_FindsHiddenWallFriction) {
   std::mt19937_64 rng(7);
   const double hidden = 0.2 + 0.3 * std::uniform_real_distribution<double>(0, 1)(rng);  // in [0.2, 0.5] of bounds [0, 0.6]
   ParamSet h;
   h.numbers.push_back({"contact.wall.mu", hidden});
   const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_wall").string();
-  const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset(h, 7), dir);
-  const CliResult r = diagnose(dir, manifest, "\"wall_friction\", \"rolling_resistance\", \"hertz_contact\"");
+  const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset(h, 7, kStiff), dir);
+  const CliResult r = diagnose(dir, manifest, "\"wall_friction\", \"rolling_resistance\", \"hertz_contact\"", kStiff);
   ASSERT_EQ(r.code, 0);
   expect_found(read_text(dir + "/out/report.json"), "wall_friction", "contact.wall.mu", hidden);
 }
