@@ -153,8 +153,12 @@ TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
 //     is rough near mu_w 0.12-0.15 (2.7e-4 to 3.6e-4 between neighbouring
 //     points) and it ends at mu_w 0.13. The held-out RMSE is 0.0086 against
 //     the baseline's 0.0085.
-// Passing needs about four times the specimens per series (scatter / 2),
-// which is well beyond the `make test` budget.
+// With 8 specimens and samples = 8 (a scratch run: 1312 simulations, 1316 s)
+// the data show the effect (held-out mean residuals -0.012 at H/W 1, -0.005
+// at H/W 2), but the scan of mu_w at the baseline's stiffened k_n points to
+// mu_w -> 0 and the simplex ends at 0.03: the search misses the valley where
+// k_n falls as mu_w rises. Next: a profile scan (the free parameters refitted
+// at each mu_w), then the fewest specimens that pass, for the budget.
 constexpr Design kStiff{2e8, 10000, 100000, 0.03, true, 30};
 
 TEST(Diagnose, DISABLED_FindsHiddenWallFriction) {
