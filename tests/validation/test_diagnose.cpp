@@ -21,8 +21,9 @@
 namespace sg::test {
 namespace {
 
-// All-disc samples with soft contacts (fast, and compressible enough that
-// the mechanisms move e by more than the noise): d = 2 cm, 30% size spread.
+// All-disc samples with soft contacts, k_n [Pa/m] (fast, and compressible
+// enough that the mechanisms move e by more than the noise): d = 2 cm, 30%
+// size spread.
 std::string disc_model(double wall_mu, double kn = 2e7) {
   std::ostringstream o;
   o << "[run]\nmax_time = 3.0\n[grains]\nrigid_shape = \"disk\"\n"
