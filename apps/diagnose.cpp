@@ -32,6 +32,16 @@ std::vector<double> residuals(const Evaluation& e, const Series& s) {
   return r;
 }
 
+std::vector<double> k0_residuals(const Evaluation& e, const Series& s) {
+  if (!s.has_sigma_h) return {};
+  const auto rows = loading_rows(s);
+  std::vector<double> r(rows.size(), std::nan(""));
+  const auto it = e.k0.find(s.name);
+  if (it == e.k0.end()) return r;
+  for (std::size_t i = 0; i < rows.size(); ++i) r[i] = it->second[i] - rows[i]->sigma_h / rows[i]->sigma_v;
+  return r;
+}
+
 namespace {
 
 constexpr double kMissing = 0.5;  // [-] residual charged where a model does not reach a measured stress
@@ -108,7 +118,7 @@ class Evaluator {
     std::size_t t = 0;
     for (const Series* s : series) {
       const auto rows = loading_rows(*s);
-      std::vector<double> sum(rows.size(), 0);
+      std::vector<double> sum(rows.size(), 0), sum_k0(rows.size(), 0);
       std::vector<int> n(rows.size(), 0);
       for (int k = 1; k <= model_.samples; ++k, ++t) {
         if (codes[t] != 0) {
@@ -119,11 +129,13 @@ class Evaluator {
         if (k == 1) e.curve[s->name] = c;
         for (std::size_t i = 0; i < rows.size(); ++i) {
           const double v = curve_at(c, c.void_ratio, rows[i]->sigma_v);
-          if (std::isfinite(v)) sum[i] += v, ++n[i];
+          if (std::isfinite(v)) sum[i] += v, sum_k0[i] += curve_at(c, c.sigma_h, rows[i]->sigma_v) / rows[i]->sigma_v, ++n[i];
         }
       }
       std::vector<double>& pr = e.predicted[s->name];
       for (std::size_t i = 0; i < rows.size(); ++i) pr.push_back(n[i] ? sum[i] / n[i] : std::nan(""));
+      if (s->has_sigma_h)
+        for (std::size_t i = 0; i < rows.size(); ++i) e.k0[s->name].push_back(n[i] ? sum_k0[i] / n[i] : std::nan(""));
       if (model_.anchored) {  // the simulated curve through the first measured point
         const double shift = rows[0]->void_ratio - pr[0];
         for (double& v : pr) v += shift;
@@ -144,20 +156,39 @@ class Evaluator {
   int jobs_, count_ = 0, simulations_ = 0;
 };
 
-double sse(const Evaluation& e, const std::vector<const Series*>& series, int* n = nullptr) {
-  double s = 0;
-  int count = 0;
-  for (const Series* sr : series) {
-    const std::vector<double> res = residuals(e, *sr);
-    for (std::size_t i = e.anchored ? 1 : 0; i < res.size(); ++i) {
+// Sums of squared residuals of e and of K0 (a level, never anchored).
+struct Misfit {
+  double sse = 0, sse_k0 = 0;
+  int n = 0, n_k0 = 0;
+};
+
+Misfit misfit(const Evaluation& e, const std::vector<const Series*>& series) {
+  Misfit m;
+  auto add = [](const std::vector<double>& res, std::size_t from, double& sum, int& count) {
+    for (std::size_t i = from; i < res.size(); ++i) {
       const double v = std::isfinite(res[i]) ? res[i] : kMissing;
-      s += v * v;
+      sum += v * v;
       ++count;
     }
+  };
+  for (const Series* sr : series) {
+    add(residuals(e, *sr), e.anchored ? 1 : 0, m.sse, m.n);
+    add(k0_residuals(e, *sr), 0, m.sse_k0, m.n_k0);
   }
-  if (n) *n = count;
-  return s;
+  return m;
 }
+
+// -2 log-likelihood (up to a constant) of Gaussian residuals with an
+// unknown variance per observable, profiled out: n log(SSE) summed over e
+// and K0. No weight between the observables is chosen by hand; with e
+// alone it orders parameter sets as the SSE does.
+double neg2_log_likelihood(const Misfit& m) {
+  double f = 0;
+  if (m.n) f += m.n * std::log(std::max(m.sse, 1e-300));
+  if (m.n_k0) f += m.n_k0 * std::log(std::max(m.sse_k0, 1e-300));
+  return f;
+}
+
 
 // Nelder-Mead in the unit cube of the parameters (coordinates clamped):
 // deterministic, since every evaluation uses the same packings (seeds).
@@ -230,12 +261,6 @@ std::vector<double> nelder_mead(const std::function<double(const std::vector<dou
   return s.x[static_cast<std::size_t>(std::min_element(s.f.begin(), s.f.end()) - s.f.begin())];
 }
 
-double rmse(const Evaluation& e, const std::vector<const Series*>& series) {
-  int n = 0;
-  const double s = sse(e, series, &n);
-  return n ? std::sqrt(s / n) : 0;
-}
-
 Fit calibrate(Evaluator& ev, const std::string& label, const std::vector<FreeParam>& params, const ParamSet& fixed,
               const std::vector<double>& u0, const std::vector<double>& extra, const std::vector<const Series*>& cal,
               const std::vector<const Series*>& held, const std::vector<const Series*>& all, int max_evals) {
@@ -248,31 +273,38 @@ Fit calibrate(Evaluator& ev, const std::string& label, const std::vector<FreePar
   };
   auto objective = [&](const std::vector<double>& u) {
     const Evaluation e = ev.evaluate(ev.params(params, fixed, values(u)), cal, false);
-    const double f = sse(e, cal);
+    const Misfit m = misfit(e, cal);
     if (!ev.quiet()) {
       std::fprintf(stderr, "diagnose: %s evaluation %d:", label.c_str(), fit.evaluations + 1);
       for (double v : values(u)) std::fprintf(stderr, " %.4g", v);
-      std::fprintf(stderr, "  SSE %.4g\n", f);
+      std::fprintf(stderr, "  SSE %.4g", m.sse);
+      if (m.n_k0) std::fprintf(stderr, ", of K0 %.4g", m.sse_k0);
+      std::fprintf(stderr, "\n");
     }
     ++fit.evaluations;
-    return f;
+    return neg2_log_likelihood(m);
   };
   int evals = 0;
   const std::vector<double> u = nelder_mead(objective, u0, extra, max_evals, evals);
   fit.values = values(u);
   fit.all = ev.evaluate(ev.params(params, fixed, fit.values), all, true);
   fit.all.values = fit.values;
-  fit.sse_cal = sse(fit.all, cal, &fit.n_cal);
-  fit.rmse_cal = rmse(fit.all, cal);
-  fit.rmse_held = rmse(fit.all, held);
-  sse(fit.all, held, &fit.n_held);
-  const double n = std::max(fit.n_cal, 1);
-  fit.bic = n * std::log(std::max(fit.sse_cal, 1e-300) / n) + static_cast<double>(params.size()) * std::log(n);
+  const Misfit c = misfit(fit.all, cal), h = misfit(fit.all, held);
+  auto root = [](double sum, int n) { return n ? std::sqrt(sum / n) : 0.0; };
+  fit.sse_cal = c.sse, fit.n_cal = c.n, fit.rmse_cal = root(c.sse, c.n);
+  fit.rmse_held = root(h.sse, h.n), fit.n_held = h.n;
+  fit.sse_cal_k0 = c.sse_k0, fit.n_cal_k0 = c.n_k0, fit.rmse_cal_k0 = root(c.sse_k0, c.n_k0);
+  fit.rmse_held_k0 = root(h.sse_k0, h.n_k0), fit.n_held_k0 = h.n_k0;
+  // n log(SSE / n) per observable (the likelihood above) + k log(n).
+  const double n = std::max(c.n + c.n_k0, 1);
+  fit.bic = neg2_log_likelihood(c) - (c.n ? c.n * std::log(c.n) : 0.0) - (c.n_k0 ? c.n_k0 * std::log(c.n_k0) : 0.0) +
+            static_cast<double>(params.size()) * std::log(n);
   return fit;
 }
 
-// The signature regressor of a mechanism at one loading row of a series.
-// slope: the local compressibility -de/dlog10(sigma_v) of the baseline's curve there.
+// The signature regressor of a mechanism at one loading row of a series,
+// in the residual of e. slope: the local compressibility -de/dlog10(sigma_v)
+// of the baseline's curve there.
 double signature_value(Signature sig, const Series& s, double log_sigma, double log_mean, double slope, double v_ref) {
   const SeriesProtocol& p = s.protocol;
   switch (sig) {
@@ -285,6 +317,34 @@ double signature_value(Signature sig, const Series& s, double log_sigma, double 
   return 0;
 }
 
+// In the residual of K0 = sigma_h / sigma_v: stress lost to the walls lowers
+// the mean vertical stress below the piston's, by a share that grows with
+// H/W (Janssen); a looser, rolling-resistant packing shifts K0 as a whole
+// (Jaky's 1 - sin phi); deforming rubber raises it with stress. Contact
+// nonlinearity and rubber viscosity leave the stress ratio alone (0).
+double k0_signature_value(Signature sig, const Series& s, double log_sigma) {
+  const SeriesProtocol& p = s.protocol;
+  switch (sig) {
+    case Signature::wall_height: return p.height / p.width;
+    case Signature::offset: return 1;
+    case Signature::rubber_stress: return p.soft_fraction * (log_sigma - std::log10(s.rows.front().sigma_v));
+    case Signature::curvature:
+    case Signature::rate: return 0;
+  }
+  return 0;
+}
+
+// Least-squares sums of a regression r = a x through the origin.
+struct Regression {
+  double sxy = 0, sxx = 0, syy = 0;
+  int n = 0;
+  void add(double x, double r) {
+    if (!std::isfinite(r)) return;
+    sxy += x * r, sxx += x * x, syy += r * r, ++n;
+  }
+  double share() const { return sxx > 1e-300 && syy > 0 ? sxy * sxy / (sxx * syy) : 0; }
+};
+
 // Local compressibility of a simulated curve at sigma [Pa] (central difference over +-0.1 decade).
 double local_slope(const SimCurve& c, double sigma) {
   const double a = curve_at(c, c.void_ratio, sigma / 1.26), b = curve_at(c, c.void_ratio, sigma * 1.26);
@@ -294,11 +354,14 @@ double local_slope(const SimCurve& c, double sigma) {
 // Share of the baseline's residual sum of squares that a least-squares fit
 // of r = a x (per mechanism) removes; the curvature signature is centred
 // per series first, since a per-series offset is not what it explains.
+// With K0 in the data, the shares of e and of K0 (each fitted on its own)
+// are averaged by their numbers of points: each residual counts in units
+// of its observable's scatter.
 double signature_score(const Mechanism& m, const Fit& base, const std::vector<const Series*>& all, std::string& note) {
   double v_ref = 0;
   for (const Series* s : all) v_ref += std::log10(s->protocol.piston_speed) / all.size();
   v_ref = std::pow(10, v_ref);
-  double sxy = 0, sxx = 0, syy = 0;
+  Regression on_e, on_k0;
   bool rubber = false;
   for (const Series* s : all) {
     rubber = rubber || s->protocol.soft_fraction > 0;
@@ -315,15 +378,14 @@ double signature_score(const Mechanism& m, const Fit& base, const std::vector<co
       const double xm = std::accumulate(x.begin(), x.end(), 0.0) / x.size();
       for (double& v : x) v -= xm;
     }
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      if (!std::isfinite(r[i])) continue;
-      sxy += x[i] * r[i], sxx += x[i] * x[i], syy += r[i] * r[i];
-    }
+    for (std::size_t i = 0; i < rows.size(); ++i) on_e.add(x[i], r[i]);
+    const std::vector<double> rk = k0_residuals(base.all, *s);
+    for (std::size_t i = 0; i < rk.size(); ++i) on_k0.add(k0_signature_value(m.signature, *s, std::log10(rows[i]->sigma_v)), rk[i]);
   }
   if (m.needs_rubber && !rubber) note = "the dataset has no rubber grains";
-  else if (sxx <= 1e-300) note = "the dataset does not vary what this mechanism depends on";
-  if (!note.empty() || syy <= 0) return 0;
-  return sxy * sxy / (sxx * syy);
+  else if (on_e.sxx <= 1e-300 && on_k0.sxx <= 1e-300) note = "the dataset does not vary what this mechanism depends on";
+  if (!note.empty() || on_e.n + on_k0.n == 0) return 0;
+  return (on_e.n * on_e.share() + on_k0.n * on_k0.share()) / (on_e.n + on_k0.n);
 }
 
 // A coarse scan of the mechanism's parameter (index j of params; quarter
@@ -337,8 +399,9 @@ double scan_mechanism(Evaluator& ev, const std::vector<FreeParam>& params, const
     u[j] = um;
     std::vector<double> v;
     for (std::size_t i = 0; i < params.size(); ++i) v.push_back(params[i].value(u[i]));
-    const double f = sse(ev.evaluate(ev.params(params, fixed, v), cal, false), cal);
-    if (!quiet) std::fprintf(stderr, "diagnose: scan %s = %.4g  SSE %.4g\n", params[j].key.c_str(), v[j], f);
+    const Misfit m = misfit(ev.evaluate(ev.params(params, fixed, v), cal, false), cal);
+    const double f = neg2_log_likelihood(m);
+    if (!quiet) std::fprintf(stderr, "diagnose: scan %s = %.4g  SSE %.4g, of K0 %.4g\n", params[j].key.c_str(), v[j], m.sse, m.sse_k0);
     if (f < best_f) best_f = f, best_u = um;
   }
   return best_u;
@@ -357,6 +420,21 @@ std::vector<const Series*> pick(const Dataset& d, const std::vector<std::string>
 }
 
 }  // namespace
+
+double held_out_gain(const Fit& base, const Fit& ext) {
+  // Observables calibrated on (their noise scale) and held out.
+  const bool e = base.n_cal > 0 && base.n_held > 0, k0 = base.n_cal_k0 > 0 && base.n_held_k0 > 0;
+  const double se = std::min(base.rmse_cal, ext.rmse_cal), sk = std::min(base.rmse_cal_k0, ext.rmse_cal_k0);
+  auto error = [&](const Fit& f) {
+    double q = 0;
+    int n = 0;
+    if (e && se > 0) q += f.rmse_held * f.rmse_held * f.n_held / (se * se), n += f.n_held;
+    if (k0 && sk > 0) q += f.rmse_held_k0 * f.rmse_held_k0 * f.n_held_k0 / (sk * sk), n += f.n_held_k0;
+    return n ? std::sqrt(q / n) : 0.0;
+  };
+  const double b = error(base);
+  return b > 0 ? 1 - error(ext) / b : 0;
+}
 
 void check_diagnosis_inputs(const Dataset& data, const DiagnoseModel& model) {
   for (const std::string& n : model.calibration)
@@ -433,7 +511,7 @@ Diagnosis run_diagnosis(const Dataset& data, const DiagnoseModel& model, const s
     u[j] = scan_mechanism(ev, params, m.fixed, u, j, cal, ev.quiet());
     c.fit = calibrate(ev, m.name, params, m.fixed, u, off, cal, held, all, model.max_evaluations);
     c.tested = true;
-    c.gain = dg.baseline.rmse_held > 0 ? 1 - c.fit.rmse_held / dg.baseline.rmse_held : 0;
+    c.gain = held_out_gain(dg.baseline, c.fit);
     c.delta_bic = c.fit.bic - dg.baseline.bic;
     ++tested;
   }
@@ -444,11 +522,16 @@ Diagnosis run_diagnosis(const Dataset& data, const DiagnoseModel& model, const s
   if (best) {
     dg.named = best->name;
     char buf[256];
-    std::snprintf(buf, sizeof buf, "cause: %s (held-out RMSE %.4f -> %.4f, %.0f%% lower; BIC %+.1f)", best->name.c_str(),
-                  dg.baseline.rmse_held, best->fit.rmse_held, 100 * best->gain, best->delta_bic);
+    if (best->fit.n_held_k0 > 0)
+      std::snprintf(buf, sizeof buf, "cause: %s (held-out RMSE of e %.4f -> %.4f, of K0 %.3f -> %.3f; error %.0f%% lower; BIC %+.1f)",
+                    best->name.c_str(), dg.baseline.rmse_held, best->fit.rmse_held, dg.baseline.rmse_held_k0,
+                    best->fit.rmse_held_k0, 100 * best->gain, best->delta_bic);
+    else
+      std::snprintf(buf, sizeof buf, "cause: %s (held-out RMSE %.4f -> %.4f, %.0f%% lower; BIC %+.1f)", best->name.c_str(),
+                    dg.baseline.rmse_held, best->fit.rmse_held, 100 * best->gain, best->delta_bic);
     dg.verdict = buf;
   } else {
-    dg.verdict = "no discrepancy found: no tested extension lowers the held-out RMSE by " +
+    dg.verdict = "no discrepancy found: no tested extension lowers the held-out error by " +
                  std::to_string(static_cast<int>(std::lround(100 * model.min_gain))) +
                  "% with a BIC drop of " + std::to_string(static_cast<int>(model.min_delta_bic)) + " or more";
   }

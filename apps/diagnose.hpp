@@ -14,11 +14,13 @@
 
 namespace sg::app {
 
-// One model evaluated on some series: e predicted at each loading
-// observation (mean over the packings that reached its stress).
+// One model evaluated on some series: e (and K0 = sigma_h / sigma_v where
+// the series has sigma_h) predicted at each loading observation (mean over
+// the packings that reached its stress).
 struct Evaluation {
   std::vector<double> values;                           // parameter values (free, then the mechanism's)
   std::map<std::string, std::vector<double>> predicted; // per series, per loading row; NaN: not reached
+  std::map<std::string, std::vector<double>> k0;        // per series with sigma_h, per loading row; NaN: not reached
   std::map<std::string, SimCurve> curve;                // per series, the first packing's curve (plots)
   int failed = 0;                                       // simulations that stopped with an error
   bool anchored = false;                                // curves shifted through the first measured point (row 0 is not a residual)
@@ -30,8 +32,11 @@ struct Fit {
   ParamSet fixed;
   std::vector<double> values;        // calibrated
   Evaluation all;                    // at the calibrated values, every series
-  double sse_cal = 0, rmse_cal = 0, rmse_held = 0, bic = 0;
+  double sse_cal = 0, rmse_cal = 0, rmse_held = 0, bic = 0;   // of e (the BIC: of every observable)
   int n_cal = 0, n_held = 0, evaluations = 0;
+  // Of K0, on the series with sigma_h (n = 0: none).
+  double sse_cal_k0 = 0, rmse_cal_k0 = 0, rmse_held_k0 = 0;
+  int n_cal_k0 = 0, n_held_k0 = 0;
 };
 
 struct CandidateScore {
@@ -39,7 +44,7 @@ struct CandidateScore {
   double score = 0;                  // share of the baseline's residual sum of squares its signature explains
   bool tested = false;
   Fit fit;
-  double gain = 0;                   // held-out RMSE reduction, 1 - rmse_ext / rmse_base
+  double gain = 0;                   // held-out error reduction, 1 - error_ext / error_base (held_out_error)
   double delta_bic = 0;              // BIC(extension) - BIC(baseline) on the calibration series
 };
 
@@ -62,12 +67,20 @@ void check_diagnosis_inputs(const Dataset& data, const DiagnoseModel& model);
 
 Diagnosis run_diagnosis(const Dataset& data, const DiagnoseModel& model, const std::string& out_dir, bool quiet);
 
-// report.md, report.json, fit.png, residuals.png in out_dir.
+// report.md, report.json, fit.png, residuals.png (and fit_k0.png where the data have sigma_h) in out_dir.
 void write_diagnosis_report(const Diagnosis& d, const Dataset& data, const std::string& out_dir);
 
 // Residuals (model - measured) of loading rows of one series; NaN where the
 // model did not reach the stress.
 std::vector<double> residuals(const Evaluation& e, const Series& s);
+// Of K0 = sigma_h / sigma_v; empty where the series has no sigma_h.
+std::vector<double> k0_residuals(const Evaluation& e, const Series& s);
+
+// The held-out error of an extension against its baseline: the RMS of the
+// held-out residuals of e and K0, each in units of its noise scale, the
+// smaller of the two fits' calibration RMSEs of that observable. With e
+// alone it is the ratio of the held-out RMSEs of e.
+double held_out_gain(const Fit& base, const Fit& ext);
 std::vector<const Observation*> loading_rows(const Series& s);
 
 }  // namespace sg::app

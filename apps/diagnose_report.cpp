@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -30,8 +31,14 @@ Json fit_json(const Fit& f) {
       .num("rmse_held_out", f.rmse_held)
       .num("sse_calibration", f.sse_cal)
       .integer("points_calibration", f.n_cal)
-      .integer("points_held_out", f.n_held)
-      .num("bic", f.bic)
+      .integer("points_held_out", f.n_held);
+  if (f.n_cal_k0 + f.n_held_k0 > 0)
+    j.num("rmse_k0_calibration", f.rmse_cal_k0)
+        .num("rmse_k0_held_out", f.rmse_held_k0)
+        .num("sse_k0_calibration", f.sse_cal_k0)
+        .integer("points_k0_calibration", f.n_cal_k0)
+        .integer("points_k0_held_out", f.n_held_k0);
+  j.num("bic", f.bic)
       .integer("evaluations", f.evaluations)
       .integer("failed_simulations_at_optimum", f.all.failed);
   return j;
@@ -65,21 +72,32 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
   for (const std::string& s : d.held_out) o << '`' << s << "` ";
   o << "\n\n" << d.simulations << " simulations, " << d.wall_seconds << " s wall clock.\n\n"
     << "## Baseline\n\n" << params_text(d.baseline) << "\n\nRMSE of e: calibration " << d.baseline.rmse_cal
-    << ", held-out " << d.baseline.rmse_held << " (" << d.baseline.evaluations << " evaluations).\n\n"
-    << "| series | soft fraction | piston speed [m/s] | H/W | points | mean residual | RMSE |\n|---|---|---|---|---|---|---|\n";
-  for (const sg::Series& s : data.series) {
-    const std::vector<double> r = residuals(d.baseline.all, s);
+    << ", held-out " << d.baseline.rmse_held;
+  if (d.baseline.n_cal_k0 + d.baseline.n_held_k0 > 0)
+    o << "; of K0: calibration " << d.baseline.rmse_cal_k0 << ", held-out " << d.baseline.rmse_held_k0;
+  o << " (" << d.baseline.evaluations << " evaluations).\n\n"
+    << "| series | soft fraction | piston speed [m/s] | H/W | points | mean residual | RMSE | mean K0 residual | K0 RMSE |\n"
+       "|---|---|---|---|---|---|---|---|---|\n";
+  auto stats = [](const std::vector<double>& r, std::ostringstream& out) {
     double m = 0, q = 0;
     int n = 0;
     for (double v : r)
       if (std::isfinite(v)) m += v, q += v * v, ++n;
+    if (n) out << m / n << " | " << std::sqrt(q / n) << " | ";
+    else out << "- | - | ";
+  };
+  for (const sg::Series& s : data.series) {
+    const std::vector<double> r = residuals(d.baseline.all, s);
     o << "| " << s.name << " | " << s.protocol.soft_fraction << " | " << s.protocol.piston_speed << " | "
-      << s.protocol.height / s.protocol.width << " | " << r.size() << " | " << (n ? m / n : NAN) << " | "
-      << (n ? std::sqrt(q / n) : NAN) << " |\n";
+      << s.protocol.height / s.protocol.width << " | " << r.size() << " | ";
+    stats(r, o);
+    stats(k0_residuals(d.baseline.all, s), o);
+    o << "\n";
   }
-  o << "\nResiduals are model minus measured void ratio at the measured stresses (loading branch).\n\n"
+  o << "\nResiduals are model minus measured void ratio (and K0 = sigma_h / sigma_v where a series has sigma_h) at the "
+       "measured stresses (loading branch).\n\n"
     << "## Candidate causes, ranked by residual signature\n\n"
-    << "| mechanism | signature share | tested | held-out RMSE | gain | dBIC | parameters |\n|---|---|---|---|---|---|---|\n";
+    << "| mechanism | signature share | tested | held-out RMSE of e | gain | dBIC | parameters |\n|---|---|---|---|---|---|---|\n";
   for (const CandidateScore& c : d.candidates) {
     o << "| " << c.name << " | " << c.score << " | " << (c.tested ? "yes" : "no") << " | ";
     if (c.tested)
@@ -88,9 +106,13 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
       o << " | | | " << c.note << " |\n";
   }
   o << "\nsignature share: fraction of the baseline's residual sum of squares explained by the mechanism's "
-       "signature (docs/discrepancy.md); gain: held-out RMSE reduction; dBIC: BIC of the extension minus the "
-       "baseline's on the calibration series (negative favours the extension).\n\n"
+       "signature (docs/discrepancy.md); gain: held-out error reduction; dBIC: BIC of the extension minus the "
+       "baseline's on the calibration series (negative favours the extension). With K0 in the data, the held-out error "
+       "counts each residual of e and of K0 in units of the smaller calibration RMSE of that observable of the two fits, "
+       "and the likelihood has one unknown variance per observable (docs/discrepancy.md).\n\n"
     << "## Figures\n\n![fit](fit.png)\n\n![residuals](residuals.png)\n";
+  if (std::any_of(data.series.begin(), data.series.end(), [](const sg::Series& s) { return s.has_sigma_h; }))
+    o << "\n![K0](fit_k0.png)\n";
   return o.str();
 }
 
@@ -111,23 +133,27 @@ Json report_json(const Diagnosis& d) {
   return j;
 }
 
-// e against log10(sigma_v / kPa): measured (solid), baseline (dashed), extended (solid, lighter).
-cv::Mat3b fit_figure(const Diagnosis& d, const Dataset& data) {
+// One observable against log10(sigma_v / kPa): measured (solid), baseline
+// (dashed), extended (solid, lighter). k0: K0 on the series with sigma_h,
+// else e.
+cv::Mat3b fit_figure(const Diagnosis& d, const Dataset& data, bool k0) {
   std::vector<app::Series> lines;
   double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
   const Fit* ext = named_fit(d);
   int k = 0;
   for (const sg::Series& s : data.series) {
+    if (k0 && !s.has_sigma_h) continue;
     app::Series m{s.name + " measured", {}, {}, palette(k), false};
     for (const Observation* o : loading_rows(s)) {
-      m.x.push_back(std::log10(o->sigma_v / 1e3)), m.y.push_back(o->void_ratio);
+      m.x.push_back(std::log10(o->sigma_v / 1e3)), m.y.push_back(k0 ? o->sigma_h / o->sigma_v : o->void_ratio);
       x0 = std::min(x0, m.x.back()), x1 = std::max(x1, m.x.back()), y0 = std::min(y0, m.y.back()), y1 = std::max(y1, m.y.back());
     }
     lines.push_back(m);
     for (const Fit* f : {&d.baseline, ext}) {
       if (!f) continue;
-      const auto it = f->all.predicted.find(s.name);
-      if (it == f->all.predicted.end()) continue;
+      const auto& predicted = k0 ? f->all.k0 : f->all.predicted;
+      const auto it = predicted.find(s.name);
+      if (it == predicted.end()) continue;
       app::Series p{s.name + (f == &d.baseline ? " baseline" : " extended"), {}, {}, palette(k) * 0.6, f == &d.baseline};
       for (std::size_t i = 0; i < it->second.size(); ++i)
         if (std::isfinite(it->second[i])) p.x.push_back(m.x[i]), p.y.push_back(it->second[i]), y0 = std::min(y0, p.y.back()), y1 = std::max(y1, p.y.back());
@@ -136,8 +162,9 @@ cv::Mat3b fit_figure(const Diagnosis& d, const Dataset& data) {
     ++k;
   }
   const double pad = 0.05 * (y1 - y0 + 1e-6);
-  Axes a{"void ratio: measured, baseline (dashed)" + std::string(ext ? ", extended" : ""), "log10 sigma_v [kPa]", "e",
-         x0, x1, y0 - pad, y1 + pad};
+  const std::string what = k0 ? "K0 = sigma_h / sigma_v" : "void ratio";
+  Axes a{what + ": measured, baseline (dashed)" + std::string(ext ? ", extended" : ""), "log10 sigma_v [kPa]",
+         k0 ? "K0" : "e", x0, x1, y0 - pad, y1 + pad};
   return line_plot(a, lines, {900, 640});
 }
 
@@ -172,7 +199,9 @@ cv::Mat3b residual_figure(const Diagnosis& d, const Dataset& data) {
 void write_diagnosis_report(const Diagnosis& d, const Dataset& data, const std::string& out) {
   write_file_atomic(out + "/report.md", markdown(d, data));
   write_file_atomic(out + "/report.json", report_json(d).dump(2) + "\n");
-  write_png(fit_figure(d, data), out + "/fit.png", true);
+  write_png(fit_figure(d, data, false), out + "/fit.png", true);
+  if (std::any_of(data.series.begin(), data.series.end(), [](const sg::Series& s) { return s.has_sigma_h; }))
+    write_png(fit_figure(d, data, true), out + "/fit_k0.png", true);
   write_png(residual_figure(d, data), out + "/residuals.png", true);
 }
 

@@ -2,7 +2,8 @@
 // Synthetic "measured" datasets for the diagnosis tests (issue 7): a model
 // with a hidden mechanism is simulated under each series' protocol (its own
 // packing seeds), its curve sampled at the series' stresses, Gaussian noise
-// of a stated level added to e, and only the manifest and the CSVs written.
+// of a stated level added to e (and to K0 = sigma_h / sigma_v where the
+// lateral stress is recorded), and only the manifest and the CSVs written.
 // The diagnosis reads those files and nothing else.
 #include "core/dataset.hpp"
 #include "core/series_simulation.hpp"
@@ -28,6 +29,7 @@ struct SyntheticSpec {
   std::string rubber = "disk";
   ParamSet hidden;             // the hidden mechanism
   double noise = 0.002;        // [-] standard deviation of the noise added to e
+  double k0_noise = -1;        // [-] of the noise added to K0; < 0: no sigma_h column
   std::uint64_t seed = 1;      // noise; packings use seeds 1000 + 100 seed + 10 series index + specimen
   int specimens = 1;           // tests per series, averaged (as a lab repeats a test)
   std::vector<SyntheticSeries> series;
@@ -58,9 +60,9 @@ inline std::string write_synthetic_dataset(const SyntheticSpec& spec, const std:
     Series s;
     s.name = q.name;
     s.protocol = q.protocol;
-    s.has_sigma_h = false;
+    s.has_sigma_h = spec.k0_noise >= 0;
     for (double sv : q.sigma_v) s.rows.push_back({sv, 0.25, std::nan(""), Branch::load, 0});  // e0 guess: grain count
-    std::vector<double> e(s.rows.size(), 0);
+    std::vector<double> e(s.rows.size(), 0), k0(s.rows.size(), 0);
     for (int j = 0; j < spec.specimens; ++j) {
       const std::string run = dir + "/work/" + q.name + "_" + std::to_string(j);
       // Prepared by the truth's config, loaded with the hidden mechanism on
@@ -78,9 +80,14 @@ inline std::string write_synthetic_dataset(const SyntheticSpec& spec, const std:
         const double v = curve_at(c, c.void_ratio, s.rows[i].sigma_v);
         if (!std::isfinite(v)) throw std::runtime_error("synthetic series " + q.name + " did not reach its stresses");
         e[i] += v / spec.specimens;
+        k0[i] += curve_at(c, c.sigma_h, s.rows[i].sigma_v) / s.rows[i].sigma_v / spec.specimens;
       }
     }
-    for (std::size_t i = 0; i < s.rows.size(); ++i) s.rows[i].void_ratio = e[i] + noise(rng);
+    std::normal_distribution<double> unit(0, 1);
+    for (std::size_t i = 0; i < s.rows.size(); ++i) {
+      s.rows[i].void_ratio = e[i] + noise(rng);
+      if (s.has_sigma_h) s.rows[i].sigma_h = (k0[i] + spec.k0_noise * unit(rng)) * s.rows[i].sigma_v;
+    }
     std::ofstream(dir + "/" + q.name + ".csv") << series_csv(s);
     manifest += manifest_series_toml(s, q.name + ".csv");
   }

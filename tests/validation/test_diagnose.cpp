@@ -81,6 +81,8 @@ struct Design {
   double kn, lo, hi, speed;
   bool with_hw20 = false;
   int evaluations = 20;
+  double k0_noise = -1;                         // [-] noise on the measured K0; < 0: no sigma_h in the data
+  const char* calibration = "\"hw05\", \"hw30\"";  // the others are held out
 };
 // The null test's: soft contacts, 1-10 kPa.
 constexpr Design kSoft{2e7, 1000, 10000, 0.01};
@@ -92,6 +94,7 @@ SyntheticSpec aspect_ratio_dataset(const ParamSet& hidden, std::uint64_t seed, c
   spec.config_toml = disc_model(0.01, g.kn);
   spec.hidden = hidden;
   spec.noise = 0.002;  // [-] on e
+  spec.k0_noise = g.k0_noise;
   spec.seed = seed;
   spec.specimens = 4;  // the mean of 4 tests per series
   // H/W = 0.5, 1 and 3 (and 2) at 64-150 grains; the calibration split is
@@ -108,7 +111,7 @@ CliResult diagnose(const std::string& dir, const std::string& manifest, const st
   std::ofstream(dir + "/base.toml") << disc_model(0.01, g.kn);
   std::ofstream(dir + "/model.toml") << "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [" << g.kn / 4 << ", "
                                      << 5 * g.kn << "]\n"
-                                     << "[calibration]\nseries = [\"hw05\", \"hw30\"]\n"
+                                     << "[calibration]\nseries = [" << g.calibration << "]\n"
                                      << "[diagnose]\ncandidates = [" << candidates << "]\n"
                                      << "samples = 4\nmax_evaluations = " << g.evaluations << "\n";
   const CliResult r = run_cli("diagnose " + manifest + " --model " + dir + "/model.toml -o " + dir + "/out --force");
@@ -127,42 +130,27 @@ TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
   EXPECT_NE(read_text(dir + "/out/report.md").find("no discrepancy found"), std::string::npos);
 }
 
-// DISABLED: not met yet (docs/discrepancy.md, "Status"). The packing-to-
-// packing scatter of the compression is as large as the effect to be found.
-// Session 11, soft design (kSoft, calibrated on H/W 0.5 and 3): mu_w 0.16
-// recovered for a hidden 0.43 and rolling resistance named instead, a wrong
-// cause. At 1-10 kPa the 0.42 m sample's own weight (about 9 kPa at its
-// base) is as large as the piston stress, and e(1 kPa) - e(10 kPa) at H/W 3
-// falls by 0.028 from mu_w 0.01 to 0.43, against a packing scatter of 0.03.
-// Session 14, this stiffer design (k_n 2e8, 10-100 kPa, 3 cm/s). For four
-// packings, e(10 kPa) - e(100 kPa) at mu_w 0.01 and 0.43 is:
-//   H/W 3   0.118 +- 0.011 and 0.079 +- 0.010;
-//   H/W 1   0.141 +- 0.013 and 0.127 +- 0.016;
-//   H/W 0.5 0.123 +- 0.018 and 0.126 +- 0.006.
-// Three diagnoses were run with it, and none names wall friction:
-//   - calibrated on H/W 0.5 and 3, H/W 1 held out, 20 evaluations (440
-//     simulations, 554 s). The baseline's k_n of 2.46e8 absorbs the effect,
-//     and its held-out RMSE of 0.0030 is at the noise floor. The extension
-//     reaches mu_w 0.13, still moving, when its evaluations run out.
-//   - calibrated on H/W 0.5 and 2, H/W 1 and 3 held out, 30 evaluations
-//     (616 simulations, 630 s). The baseline's k_n of 2.04e8 is right, and
-//     its held-out RMSE of 0.013 shows the misfit (mean residual -0.010 at
-//     H/W 3). The four H/W 2 specimens of the data happen to show no effect
-//     (mean residual +0.0002), so the extension stays at mu_w 0.01.
-//   - calibrated on H/W 0.5 and 3, H/W 1 and 2 held out, 30 evaluations
-//     (this test; 712 simulations, 668 s). The extension's calibration SSE
-//     is rough near mu_w 0.12-0.15 (2.7e-4 to 3.6e-4 between neighbouring
-//     points) and it ends at mu_w 0.13. The held-out RMSE is 0.0086 against
-//     the baseline's 0.0085.
-// With 8 specimens and samples = 8 (a scratch run: 1312 simulations, 1316 s)
-// the data show the effect (held-out mean residuals -0.012 at H/W 1, -0.005
-// at H/W 2), but the scan of mu_w at the baseline's stiffened k_n points to
-// mu_w -> 0 and the simplex ends at 0.03: the search misses the valley where
-// k_n falls as mu_w rises. Next: a profile scan (the free parameters refitted
-// at each mu_w), then the fewest specimens that pass, for the budget.
-constexpr Design kStiff{2e8, 10000, 100000, 0.03, true, 30};
+// Hidden wall friction (mu_w drawn in [0.2, 0.5] of the candidate's [0, 0.6])
+// in the stiff design: disc contacts of k_n = 2e8 Pa/m loaded over 10-100 kPa
+// at 3 cm/s (the sample's weight under 10% of the stress), four boxes of
+// H/W 0.5, 1, 2 and 3, 4 specimens per series, noise 0.002 on e and 0.02 on
+// K0. The data carry sigma_h: with e alone no design of sessions 11-14 found
+// the cause, since a stiffer k_n mimics the e change and the change at
+// H/W <= 2 is within the packing scatter (docs/discrepancy.md, "Status"). K0
+// is what k_n cannot mimic: at H/W 3 mu_w 0.01 -> 0.43 lowers it at 100 kPa
+// from 0.76 +- 0.07 to 0.49 +- 0.05. Calibration on H/W 0.5 and 2; H/W 1 and
+// 3 held out.
+// Measured (session 15, hidden mu_w 0.4263): baseline k_n 1.85e8, held-out
+// RMSE of e 0.0176 and of K0 0.197. Rolling resistance ranks first by
+// signature (share 0.526 against wall friction's 0.521) and fits the
+// calibration series better (dBIC -37.1 against -15.4), but gains only 22% on
+// the held-out boxes; wall friction gains 60% (e 0.0088, K0 0.046) and
+// recovers mu_w 0.375 (-12%). 552 simulations, 494 s on 2 cores shared with
+// another job. With 30 evaluations per calibration the same cause and value
+// (712 simulations).
+constexpr Design kStiff{2e8, 10000, 100000, 0.03, true, 20, 0.02, "\"hw05\", \"hw20\""};
 
-TEST(Diagnose, DISABLED_FindsHiddenWallFriction) {
+TEST(Diagnose, FindsHiddenWallFriction) {
   std::mt19937_64 rng(7);
   const double hidden = 0.2 + 0.3 * std::uniform_real_distribution<double>(0, 1)(rng);  // in [0.2, 0.5] of bounds [0, 0.6]
   ParamSet h;
