@@ -84,8 +84,11 @@ struct Design {
   double k0_noise = -1;                         // [-] noise on the measured K0; < 0: no sigma_h in the data
   const char* calibration = "\"hw05\", \"hw30\"";  // the others are held out
 };
-// The null test's: soft contacts, 1-10 kPa.
-constexpr Design kSoft{2e7, 1000, 10000, 0.01};
+// The null and wall-friction tests' (session 15): stiff contacts,
+// 10-100 kPa, K0 measured, calibration on H/W 0.5 and 2. (Sessions 9-14 ran
+// the null test with soft contacts, k_n 2e7 over 1-10 kPa and e alone: no
+// discrepancy, 332 simulations.)
+constexpr Design kStiff{2e8, 10000, 100000, 0.03, true, 20, 0.02, "\"hw05\", \"hw20\""};
 
 // The three-aspect-ratio disc dataset of the null and wall-friction tests;
 // hidden: the mechanism (empty: none).
@@ -119,10 +122,18 @@ CliResult diagnose(const std::string& dir, const std::string& manifest, const st
   return r;
 }
 
+// No hidden mechanism, the wall-friction test's design and noise. Measured
+// (session 15): baseline k_n 1.94e8 (truth 2e8), held-out RMSE of e 0.0039
+// and of K0 0.099; the wall-friction extension reaches mu_w 0.049 and a BIC
+// drop of 17.8 on the calibration series, but its held-out error is 5% worse,
+// so nothing is named. The BIC alone would not have protected against this:
+// the DEM objective is rough between neighbouring parameter values, and the
+// optimiser finds a lower calibration SSE in that noise. 368 simulations,
+// 308 s on 2 cores shared with another job.
 TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
   const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_null").string();
-  const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset({}, 11, kSoft), dir);
-  const CliResult r = diagnose(dir, manifest, "\"wall_friction\"", kSoft);
+  const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset({}, 11, kStiff), dir);
+  const CliResult r = diagnose(dir, manifest, "\"wall_friction\"", kStiff);
   ASSERT_EQ(r.code, 0);
   const std::string report = read_text(dir + "/out/report.json");
   std::printf("[null] gain of the wall-friction extension %.1f%%\n", 100 * json_number(report, "\"wall_friction\": {", "gain_held_out"));
@@ -148,8 +159,6 @@ TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
 // recovers mu_w 0.375 (-12%). 552 simulations, 494 s on 2 cores shared with
 // another job. With 30 evaluations per calibration the same cause and value
 // (712 simulations).
-constexpr Design kStiff{2e8, 10000, 100000, 0.03, true, 20, 0.02, "\"hw05\", \"hw20\""};
-
 TEST(Diagnose, FindsHiddenWallFriction) {
   std::mt19937_64 rng(7);
   const double hidden = 0.2 + 0.3 * std::uniform_real_distribution<double>(0, 1)(rng);  // in [0.2, 0.5] of bounds [0, 0.6]
