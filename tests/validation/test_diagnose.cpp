@@ -159,6 +159,15 @@ TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
 // recovers mu_w 0.375 (-12%). 552 simulations, 494 s on 2 cores shared with
 // another job. With 30 evaluations per calibration the same cause and value
 // (712 simulations).
+// Seed 7 is the test's seed since session 11, fixed before K0 was added. The
+// parameter item is not robust over seeds: two scratch runs of the same
+// design name wall friction but recover mu_w about a third too high:
+//   seed 3, hidden 0.3676: gain 51%, dBIC -48, recovered 0.4875 (+32.6%);
+//   seed 5, hidden 0.4019: gain 60%, dBIC -37, recovered 0.5338 (+32.8%).
+// In seed 3 the calibration's K0 misfit keeps falling up to mu_w 0.6 (K0 SSE
+// 0.032 at 0.375, 0.024 at 0.525, 0.023 at 0.6): K0 responds less and less
+// to mu_w above about 0.4, and the model's four packings and the data's four
+// specimens differ by more than that response.
 TEST(Diagnose, FindsHiddenWallFriction) {
   std::mt19937_64 rng(7);
   const double hidden = 0.2 + 0.3 * std::uniform_real_distribution<double>(0, 1)(rng);  // in [0.2, 0.5] of bounds [0, 0.6]
