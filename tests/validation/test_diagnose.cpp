@@ -24,10 +24,10 @@ namespace {
 // All-disc samples with soft contacts, k_n [Pa/m] (fast, and compressible
 // enough that the mechanisms move e by more than the noise): d = 2 cm, 30%
 // size spread.
-std::string disc_model(double wall_mu, double kn = 2e7) {
+std::string disc_model(double wall_mu, double kn = 2e7, double mu = 0.1) {
   std::ostringstream o;
   o << "[run]\nmax_time = 3.0\n[grains]\nrigid_shape = \"disk\"\n"
-       "[contact]\nkn = " << kn << "\nkt = " << kn << "\nmu = 0.1\ndisk_contact_length = 0.01\n"
+       "[contact]\nkn = " << kn << "\nkt = " << kn << "\nmu = " << mu << "\ndisk_contact_length = 0.01\n"
        "[contact.wall]\nmu = " << wall_mu << "\n[safety]\nmax_depth_fraction = 0.3\n";
   return o.str();
 }
@@ -83,6 +83,7 @@ struct Design {
   int evaluations = 20;
   double k0_noise = -1;                         // [-] noise on the measured K0; < 0: no sigma_h in the data
   const char* calibration = "\"hw05\", \"hw30\"";  // the others are held out
+  double mu = 0.1;                              // [-] grain-grain friction
 };
 // The null and wall-friction tests' (session 15): stiff contacts,
 // 10-100 kPa, K0 measured, calibration on H/W 0.5 and 2. (Sessions 9-14 ran
@@ -94,7 +95,7 @@ constexpr Design kStiff{2e8, 10000, 100000, 0.03, true, 20, 0.02, "\"hw05\", \"h
 // hidden: the mechanism (empty: none).
 SyntheticSpec aspect_ratio_dataset(const ParamSet& hidden, std::uint64_t seed, const Design& g) {
   SyntheticSpec spec;
-  spec.config_toml = disc_model(0.01, g.kn);
+  spec.config_toml = disc_model(0.01, g.kn, g.mu);
   spec.hidden = hidden;
   spec.noise = 0.002;  // [-] on e
   spec.k0_noise = g.k0_noise;
@@ -111,7 +112,7 @@ SyntheticSpec aspect_ratio_dataset(const ParamSet& hidden, std::uint64_t seed, c
 
 // kn is free over [kn / 4, 5 kn] of the design's.
 CliResult diagnose(const std::string& dir, const std::string& manifest, const std::string& candidates, const Design& g) {
-  std::ofstream(dir + "/base.toml") << disc_model(0.01, g.kn);
+  std::ofstream(dir + "/base.toml") << disc_model(0.01, g.kn, g.mu);
   std::ofstream(dir + "/model.toml") << "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [" << g.kn / 4 << ", "
                                      << 5 * g.kn << "]\n"
                                      << "[calibration]\nseries = [" << g.calibration << "]\n"
@@ -180,6 +181,35 @@ TEST(Diagnose, FindsHiddenWallFriction) {
   expect_found(read_text(dir + "/out/report.json"), "wall_friction", "contact.wall.mu", hidden);
 }
 
+// Hidden rolling resistance (mu_r drawn in [0.1, 0.4] of the candidate's
+// [0, 0.5]) in the wall-friction design with rough discs (mu 0.5): with
+// mu 0.1 the response saturates at mu_r 0.1 (session 15: K0 and e the same
+// at 0.1, 0.3, 0.5). With mu 0.5, four packings each, K0 at 100 kPa falls
+// with mu_r 0, 0.1, 0.25, 0.5: 0.51, 0.42, 0.35, 0.31 at H/W 1 and 0.52,
+// 0.40, 0.33, 0.31 at H/W 3 (std 0.03-0.07), while e(10 kPa) - e(100 kPa)
+// moves by 0.015 at most.
+// DISABLED: the parameter item fails. Measured (session 15, hidden mu_r
+// 0.2556): rolling resistance ranks first (share 0.61), gains 62% on the
+// held-out boxes (K0 RMSE 0.304 -> 0.089, dBIC -73) and is named; wall
+// friction gains 26%. But it recovers mu_r 0.3498 (+36.9%). 568 simulations,
+// 463 s on 2 cores shared with a sweep: also over what `make test` has left.
+// A lead for the next session: the generator sizes every specimen's grain
+// count at e = 0.25 (synthetic_dataset.hpp), while the diagnosis sizes its
+// samples at the measured first e (0.33 here), so the data's specimens hold
+// about 6% more grains than the model's for the same stated height.
+constexpr Design kRough{2e8, 10000, 100000, 0.03, true, 20, 0.02, "\"hw05\", \"hw20\"", 0.5};
+
+TEST(Diagnose, DISABLED_FindsHiddenRollingResistance) {
+  std::mt19937_64 rng(9);
+  const double hidden = 0.1 + 0.3 * std::uniform_real_distribution<double>(0, 1)(rng);
+  ParamSet h;
+  h.numbers.push_back({"contact.rolling_mu", hidden});
+  const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_rolling").string();
+  const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset(h, 9, kRough), dir);
+  const CliResult r = diagnose(dir, manifest, "\"wall_friction\", \"rolling_resistance\", \"hertz_contact\"", kRough);
+  ASSERT_EQ(r.code, 0);
+  expect_found(read_text(dir + "/out/report.json"), "rolling_resistance", "contact.rolling_mu", hidden);
+}
 
 // Hidden Hertz contacts. The truth: f_n = k_n L d sqrt(d / 1 mm) with k_n
 // (the secant stiffness at 1 mm) drawn in [1e7, 6e7] Pa/m; the baseline is
