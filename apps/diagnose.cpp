@@ -189,6 +189,12 @@ double neg2_log_likelihood(const Misfit& m) {
   return f;
 }
 
+// The end of a progress line: "  SSE x[, of K0 y]".
+void print_misfit(const Misfit& m) {
+  std::fprintf(stderr, "  SSE %.4g", m.sse);
+  if (m.n_k0) std::fprintf(stderr, ", of K0 %.4g", m.sse_k0);
+  std::fprintf(stderr, "\n");
+}
 
 // Nelder-Mead in the unit cube of the parameters (coordinates clamped):
 // deterministic, since every evaluation uses the same packings (seeds).
@@ -277,9 +283,7 @@ Fit calibrate(Evaluator& ev, const std::string& label, const std::vector<FreePar
     if (!ev.quiet()) {
       std::fprintf(stderr, "diagnose: %s evaluation %d:", label.c_str(), fit.evaluations + 1);
       for (double v : values(u)) std::fprintf(stderr, " %.4g", v);
-      std::fprintf(stderr, "  SSE %.4g", m.sse);
-      if (m.n_k0) std::fprintf(stderr, ", of K0 %.4g", m.sse_k0);
-      std::fprintf(stderr, "\n");
+      print_misfit(m);
     }
     ++fit.evaluations;
     return neg2_log_likelihood(m);
@@ -401,7 +405,10 @@ double scan_mechanism(Evaluator& ev, const std::vector<FreeParam>& params, const
     for (std::size_t i = 0; i < params.size(); ++i) v.push_back(params[i].value(u[i]));
     const Misfit m = misfit(ev.evaluate(ev.params(params, fixed, v), cal, false), cal);
     const double f = neg2_log_likelihood(m);
-    if (!quiet) std::fprintf(stderr, "diagnose: scan %s = %.4g  SSE %.4g, of K0 %.4g\n", params[j].key.c_str(), v[j], m.sse, m.sse_k0);
+    if (!quiet) {
+      std::fprintf(stderr, "diagnose: scan %s = %.4g", params[j].key.c_str(), v[j]);
+      print_misfit(m);
+    }
     if (f < best_f) best_f = f, best_u = um;
   }
   return best_u;

@@ -169,16 +169,25 @@ TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
 // 0.032 at 0.375, 0.024 at 0.525, 0.023 at 0.6): K0 responds less and less
 // to mu_w above about 0.4, and the model's four packings and the data's four
 // specimens differ by more than that response.
-TEST(Diagnose, FindsHiddenWallFriction) {
-  std::mt19937_64 rng(7);
-  const double hidden = 0.2 + 0.3 * std::uniform_real_distribution<double>(0, 1)(rng);  // in [0.2, 0.5] of bounds [0, 0.6]
+// One hidden mechanism (parameter `key` drawn uniformly in [lo, hi] with
+// `seed`, which also seeds the data) in the aspect-ratio design `g`,
+// diagnosed with the three disc candidates; dir: under the temp directory.
+void expect_aspect_ratio_diagnosis_finds(const std::string& mechanism, const std::string& key, double lo, double hi,
+                                         std::uint64_t seed, const Design& g, const std::string& dir_name) {
+  std::mt19937_64 rng(seed);
+  const double hidden = lo + (hi - lo) * std::uniform_real_distribution<double>(0, 1)(rng);
   ParamSet h;
-  h.numbers.push_back({"contact.wall.mu", hidden});
-  const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_wall").string();
-  const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset(h, 7, kStiff), dir);
-  const CliResult r = diagnose(dir, manifest, "\"wall_friction\", \"rolling_resistance\", \"hertz_contact\"", kStiff);
+  h.numbers.push_back({key, hidden});
+  const std::string dir = (std::filesystem::temp_directory_path() / dir_name).string();
+  const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset(h, seed, g), dir);
+  const CliResult r = diagnose(dir, manifest, "\"wall_friction\", \"rolling_resistance\", \"hertz_contact\"", g);
   ASSERT_EQ(r.code, 0);
-  expect_found(read_text(dir + "/out/report.json"), "wall_friction", "contact.wall.mu", hidden);
+  expect_found(read_text(dir + "/out/report.json"), mechanism, key, hidden);
+}
+
+// mu_w in [0.2, 0.5] of the candidate's bounds [0, 0.6].
+TEST(Diagnose, FindsHiddenWallFriction) {
+  expect_aspect_ratio_diagnosis_finds("wall_friction", "contact.wall.mu", 0.2, 0.5, 7, kStiff, "sg_diag_wall");
 }
 
 // Hidden rolling resistance (mu_r drawn in [0.1, 0.4] of the candidate's
@@ -200,15 +209,7 @@ TEST(Diagnose, FindsHiddenWallFriction) {
 constexpr Design kRough{2e8, 10000, 100000, 0.03, true, 20, 0.02, "\"hw05\", \"hw20\"", 0.5};
 
 TEST(Diagnose, DISABLED_FindsHiddenRollingResistance) {
-  std::mt19937_64 rng(9);
-  const double hidden = 0.1 + 0.3 * std::uniform_real_distribution<double>(0, 1)(rng);
-  ParamSet h;
-  h.numbers.push_back({"contact.rolling_mu", hidden});
-  const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_rolling").string();
-  const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset(h, 9, kRough), dir);
-  const CliResult r = diagnose(dir, manifest, "\"wall_friction\", \"rolling_resistance\", \"hertz_contact\"", kRough);
-  ASSERT_EQ(r.code, 0);
-  expect_found(read_text(dir + "/out/report.json"), "rolling_resistance", "contact.rolling_mu", hidden);
+  expect_aspect_ratio_diagnosis_finds("rolling_resistance", "contact.rolling_mu", 0.1, 0.4, 9, kRough, "sg_diag_rolling");
 }
 
 // Hidden Hertz contacts. The truth: f_n = k_n L d sqrt(d / 1 mm) with k_n
