@@ -23,23 +23,29 @@ std::vector<const Observation*> loading_rows(const Series& s) {
   return r;
 }
 
-std::vector<double> residuals(const Evaluation& e, const Series& s) {
+namespace {
+
+// Predicted minus measured at every loading row of s; NaN where there is no prediction.
+template <class Measured>
+std::vector<double> row_residuals(const std::map<std::string, std::vector<double>>& predicted, const Series& s,
+                                  Measured measured) {
   const auto rows = loading_rows(s);
   std::vector<double> r(rows.size(), std::nan(""));
-  const auto it = e.predicted.find(s.name);
-  if (it == e.predicted.end()) return r;
-  for (std::size_t i = 0; i < rows.size(); ++i) r[i] = it->second[i] - rows[i]->void_ratio;
+  const auto it = predicted.find(s.name);
+  if (it == predicted.end()) return r;
+  for (std::size_t i = 0; i < rows.size(); ++i) r[i] = it->second[i] - measured(*rows[i]);
   return r;
+}
+
+}  // namespace
+
+std::vector<double> residuals(const Evaluation& e, const Series& s) {
+  return row_residuals(e.predicted, s, [](const Observation& o) { return o.void_ratio; });
 }
 
 std::vector<double> k0_residuals(const Evaluation& e, const Series& s) {
   if (!s.has_sigma_h) return {};
-  const auto rows = loading_rows(s);
-  std::vector<double> r(rows.size(), std::nan(""));
-  const auto it = e.k0.find(s.name);
-  if (it == e.k0.end()) return r;
-  for (std::size_t i = 0; i < rows.size(); ++i) r[i] = it->second[i] - rows[i]->sigma_h / rows[i]->sigma_v;
-  return r;
+  return row_residuals(e.k0, s, [](const Observation& o) { return o.sigma_h / o.sigma_v; });
 }
 
 namespace {

@@ -44,7 +44,7 @@ struct CandidateScore {
   double score = 0;                  // share of the baseline's residual sum of squares its signature explains
   bool tested = false;
   Fit fit;
-  double gain = 0;                   // held-out error reduction, 1 - error_ext / error_base (held_out_error)
+  double gain = 0;                   // held-out error reduction, 1 - error_ext / error_base (held_out_gain)
   double delta_bic = 0;              // BIC(extension) - BIC(baseline) on the calibration series
 };
 

@@ -54,6 +54,10 @@ std::string params_text(const Fit& f) {
   return o.str();
 }
 
+bool has_k0(const Dataset& data) {
+  return std::any_of(data.series.begin(), data.series.end(), [](const sg::Series& s) { return s.has_sigma_h; });
+}
+
 const Fit* named_fit(const Diagnosis& d) {
   for (const CandidateScore& c : d.candidates)
     if (c.name == d.named) return &c.fit;
@@ -111,7 +115,7 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
        "counts each residual of e and of K0 in units of the smaller calibration RMSE of that observable of the two fits, "
        "and the likelihood has one unknown variance per observable (docs/discrepancy.md).\n\n"
     << "## Figures\n\n![fit](fit.png)\n\n![residuals](residuals.png)\n";
-  if (std::any_of(data.series.begin(), data.series.end(), [](const sg::Series& s) { return s.has_sigma_h; }))
+  if (has_k0(data))
     o << "\n![K0](fit_k0.png)\n";
   return o.str();
 }
@@ -200,7 +204,7 @@ void write_diagnosis_report(const Diagnosis& d, const Dataset& data, const std::
   write_file_atomic(out + "/report.md", markdown(d, data));
   write_file_atomic(out + "/report.json", report_json(d).dump(2) + "\n");
   write_png(fit_figure(d, data, false), out + "/fit.png", true);
-  if (std::any_of(data.series.begin(), data.series.end(), [](const sg::Series& s) { return s.has_sigma_h; }))
+  if (has_k0(data))
     write_png(fit_figure(d, data, true), out + "/fit_k0.png", true);
   write_png(residual_figure(d, data), out + "/residuals.png", true);
 }
