@@ -15,7 +15,7 @@ struct SeriesProtocol {
   std::string test = "oedometer";     // the only test the workflow runs so far
   double soft_fraction = 0;           // [-] rubber grains BY NUMBER (converted from volume on reading)
   double piston_speed = 0;            // [m/s] loading rate
-  double width = 0, height = 0;       // [m] sample width and initial height
+  double width = 0, height = 0;       // [m] sample width, and height at the first measured stress
   double diameter = 0;                // [m] equivalent diameter of the rigid grains
   double soft_diameter = 0;           // [m] of the rubber grains (= diameter when not given)
   double diameter_spread = 0;         // [-] sizes uniform over d (1 -+ spread)

@@ -62,6 +62,8 @@ inline std::string write_synthetic_dataset(const SyntheticSpec& spec, const std:
     s.protocol = q.protocol;
     s.has_sigma_h = spec.k0_noise >= 0;
     for (double sv : q.sigma_v) s.rows.push_back({sv, 0.25, std::nan(""), Branch::load, 0});  // e0 guess: grain count
+    const DepositionConfig sized = series_deposition(truth, ParamSet{}, s, 0);
+    const double solids = sized.count * mean_grain_area(sized);  // [m^2] of every specimen
     std::vector<double> e(s.rows.size(), 0), k0(s.rows.size(), 0);
     for (int j = 0; j < spec.specimens; ++j) {
       const std::string run = dir + "/work/" + q.name + "_" + std::to_string(j);
@@ -88,6 +90,11 @@ inline std::string write_synthetic_dataset(const SyntheticSpec& spec, const std:
       s.rows[i].void_ratio = e[i] + noise(rng);
       if (s.has_sigma_h) s.rows[i].sigma_h = (k0[i] + spec.k0_noise * unit(rng)) * s.rows[i].sigma_v;
     }
+    // The stated height: that of the specimens' solids at the first measured
+    // e, as docs/dataset.md defines it, so the diagnosis fills width x height
+    // with the same grain count (with the nominal height and e = 0.25 here it
+    // drew up to 6% more or fewer grains: sessions 15-16).
+    s.protocol.height = solids * (1 + s.rows.front().void_ratio) / s.protocol.width;
     std::ofstream(dir + "/" + q.name + ".csv") << series_csv(s);
     manifest += manifest_series_toml(s, q.name + ".csv");
   }

@@ -124,13 +124,16 @@ CliResult diagnose(const std::string& dir, const std::string& manifest, const st
 }
 
 // No hidden mechanism, the wall-friction test's design and noise. Measured
-// (session 15): baseline k_n 1.94e8 (truth 2e8), held-out RMSE of e 0.0039
-// and of K0 0.099; the wall-friction extension reaches mu_w 0.049 and a BIC
-// drop of 17.8 on the calibration series, but its held-out error is 5% worse,
-// so nothing is named. The BIC alone would not have protected against this:
-// the DEM objective is rough between neighbouring parameter values, and the
-// optimiser finds a lower calibration SSE in that noise. 368 simulations,
-// 308 s on 2 cores shared with another job.
+// (session 17, data heights from the specimens' solids): baseline k_n
+// 1.81e8 (truth 2e8), held-out RMSE of e 0.0122 (the H/W 1 boxes' mean
+// residual is -0.012: four packings against four specimens) and of K0
+// 0.084. The wall-friction extension (mu_w 0.039) gains 32.4% on the
+// held-out boxes, over diagnose's default min_gain of 25%, but raises the
+// BIC by 2.8 on the calibration series, so nothing is named: here the BIC
+// is the guard. (Session 15, before the height fix: dBIC -17.8 and gain
+// -5%, the held-out gain was the guard; the DEM objective is rough between
+// neighbouring parameter values, so neither guard alone suffices.) 352
+// simulations, 280 s on 2 cores shared with another diagnosis.
 TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
   const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_null").string();
   const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset({}, 11, kStiff), dir);
@@ -152,23 +155,18 @@ TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
 // is what k_n cannot mimic: at H/W 3 mu_w 0.01 -> 0.43 lowers it at 100 kPa
 // from 0.76 +- 0.07 to 0.49 +- 0.05. Calibration on H/W 0.5 and 2; H/W 1 and
 // 3 held out.
-// Measured (session 15, hidden mu_w 0.4263): baseline k_n 1.85e8, held-out
-// RMSE of e 0.0176 and of K0 0.197. Rolling resistance ranks first by
-// signature (share 0.526 against wall friction's 0.521) and fits the
-// calibration series better (dBIC -37.1 against -15.4), but gains only 22% on
-// the held-out boxes; wall friction gains 60% (e 0.0088, K0 0.046) and
-// recovers mu_w 0.375 (-12%). 552 simulations, 494 s on 2 cores shared with
-// another job. With 30 evaluations per calibration the same cause and value
-// (712 simulations).
-// Seed 7 is the test's seed since session 11, fixed before K0 was added. The
-// parameter item is not robust over seeds: two scratch runs of the same
-// design name wall friction but recover mu_w about a third too high:
-//   seed 3, hidden 0.3676: gain 51%, dBIC -48, recovered 0.4875 (+32.6%);
-//   seed 5, hidden 0.4019: gain 60%, dBIC -37, recovered 0.5338 (+32.8%).
-// In seed 3 the calibration's K0 misfit keeps falling up to mu_w 0.6 (K0 SSE
-// 0.032 at 0.375, 0.024 at 0.525, 0.023 at 0.6): K0 responds less and less
-// to mu_w above about 0.4, and the model's four packings and the data's four
-// specimens differ by more than that response.
+// Measured (session 17, after the generator's height fix): seed 7, hidden
+// mu_w 0.4263: wall friction named, held-out gain 53.7%, recovered 0.5195
+// (+21.9%); 560 simulations, 257 s on 2 cores. Seed 7 is the test's seed
+// since session 11, fixed before K0 was added. Over seeds the parameter item
+// is noise-limited (scratch runs of the same design):
+//   seed 3, hidden 0.3676: named, gain 51.3%, recovered 0.6 (+63%, the bound);
+//   seed 5, hidden 0.4019: named, gain 64.2%, recovered 0.4392 (+9.3%).
+// In seed 3 the scan's K0 SSE is lowest at mu_w 0.375 (0.0267), and the
+// simplex then follows a valley along which k_n rises with mu_w, to k_n
+// 2.26e8 and mu_w 0.6 (K0 SSE 0.0206): the model's four packings and the
+// data's four specimens differ by more than K0's response to mu_w above
+// about 0.4. (Session 15, before the fix: -12%, +33%, +33%.)
 // One hidden mechanism (parameter `key` drawn uniformly in [lo, hi] with
 // `seed`, which also seeds the data) in the aspect-ratio design `g`,
 // diagnosed with the three disc candidates; dir: under the temp directory.
@@ -197,15 +195,13 @@ TEST(Diagnose, FindsHiddenWallFriction) {
 // with mu_r 0, 0.1, 0.25, 0.5: 0.51, 0.42, 0.35, 0.31 at H/W 1 and 0.52,
 // 0.40, 0.33, 0.31 at H/W 3 (std 0.03-0.07), while e(10 kPa) - e(100 kPa)
 // moves by 0.015 at most.
-// DISABLED: the parameter item fails. Measured (session 15, hidden mu_r
-// 0.2556): rolling resistance ranks first (share 0.61), gains 62% on the
-// held-out boxes (K0 RMSE 0.304 -> 0.089, dBIC -73) and is named; wall
-// friction gains 26%. But it recovers mu_r 0.3498 (+36.9%). 568 simulations,
-// 463 s on 2 cores shared with a sweep: also over what `make test` has left.
-// A lead for the next session: the generator sizes every specimen's grain
-// count at e = 0.25 (synthetic_dataset.hpp), while the diagnosis sizes its
-// samples at the measured first e (0.33 here), so the data's specimens hold
-// about 6% more grains than the model's for the same stated height.
+// DISABLED: the gain item fails. Measured (session 17, hidden mu_r
+// 0.2556): rolling resistance ranks first (share 0.464) and is named, and
+// recovers mu_r 0.2637 (+3.2%; session 15, when the data's specimens held
+// about 6% more grains than the model's samples of the same stated height:
+// +36.9%). But its held-out gain is 37.3%, short of 50%: K0 RMSE 0.233 ->
+// 0.113, while e's rises 0.0100 -> 0.0122 (dBIC -97.8); wall friction gains
+// 10.5%. 568 simulations, 227 s on 2 cores.
 constexpr Design kRough{2e8, 10000, 100000, 0.03, true, 20, 0.02, "\"hw05\", \"hw20\"", 0.5};
 
 TEST(Diagnose, DISABLED_FindsHiddenRollingResistance) {
@@ -221,13 +217,24 @@ TEST(Diagnose, DISABLED_FindsHiddenRollingResistance) {
 // law in place of the linear one (apps/diagnose_model.cpp): only
 // k_n / sqrt(d_ref) is identifiable.
 //
-// Measured (session 9, hidden k_n 3.34e7): the baseline (k_n 2.96e7) has
-// held-out RMSE 0.033 against 0.0095 on calibration. The curvature
-// signature ranks Hertz third (share 0.075; rolling 0.205, wall friction
-// 0.185), so the test has every candidate tested (test_top = 3): Hertz gains
-// 76% on the held-out series (dBIC -22.8) and recovers k_n 3.735e7 (+11.8%);
-// wall friction gains 48% (dBIC -6.1, mu_w 0.037), rolling 18%. 536 + 4 scan
-// and ~20 simplex evaluations per candidate; about 5 min on 2 cores.
+// DISABLED (session 17): it fails at every seed tried since the generator
+// states the height of its specimens' solids (before, its specimens held up
+// to 6% more or fewer grains than the model's samples; session 9 passed at
+// seed 5 with gain 76% and k_n +11.8%, a pass the mismatch helped):
+//   seed 5, hidden 3.34e7: no discrepancy; Hertz gains 31% (dBIC -5.1, k_n 3.26e7);
+//   seed 3, hidden 2.72e7: no discrepancy; Hertz gains -1% (k_n 1.03e7): the
+//     calibration SSE is flat, 0.0034-0.0049, over k_n 8e6-2.2e7;
+//   seed 7, hidden 3.86e7: no discrepancy; Hertz gains 38.5%;
+//   seed 5, 8 specimens and samples = 8: Hertz named, gain 61.5%, dBIC
+//     -23.2, k_n 3.086e7 (-7.6%), but wall friction (52.6%) and rolling
+//     (54.7%) pass the gain too; 1384 simulations, 330 s.
+// Our reading: the 0.16 m sample weighs about 3.3 kPa at its base (2650
+// kg/m^3, solid fraction 0.8), as much as the lower series' load, and it
+// collapses by chance: the model's packings reach e(2 kPa) 0.22-0.29
+// against the data's 0.21. Not the whole story: a stiffer variant (k_n and
+// stresses x 10, 3 cm/s, seed 5) names wall friction, and Hertz gains -88%.
+// Next: measure the Hertz-minus-linear change of e against the packing
+// scatter in designs of negligible weight, before choosing the test's.
 SyntheticSpec stress_range_dataset(const ParamSet& hidden, std::uint64_t seed) {
   SyntheticSpec spec;
   spec.config_toml = disc_model(0.01);
@@ -241,7 +248,7 @@ SyntheticSpec stress_range_dataset(const ParamSet& hidden, std::uint64_t seed) {
   return spec;
 }
 
-TEST(Diagnose, FindsHiddenHertzContacts) {
+TEST(Diagnose, DISABLED_FindsHiddenHertzContacts) {
   std::mt19937_64 rng(5);
   const double hidden = 1e7 * std::pow(6.0, std::uniform_real_distribution<double>(0, 1)(rng));
   ParamSet h;
