@@ -159,14 +159,17 @@ TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
 // mu_w 0.4263: wall friction named, held-out gain 53.7%, recovered 0.5195
 // (+21.9%); 560 simulations, 257 s on 2 cores. Seed 7 is the test's seed
 // since session 11, fixed before K0 was added. Over seeds the parameter item
-// is noise-limited (scratch runs of the same design):
+// is not robust (scratch runs of the same design):
 //   seed 3, hidden 0.3676: named, gain 51.3%, recovered 0.6 (+63%, the bound);
 //   seed 5, hidden 0.4019: named, gain 64.2%, recovered 0.4392 (+9.3%).
-// In seed 3 the scan's K0 SSE is lowest at mu_w 0.375 (0.0267), and the
-// simplex then follows a valley along which k_n rises with mu_w, to k_n
-// 2.26e8 and mu_w 0.6 (K0 SSE 0.0206): the model's four packings and the
-// data's four specimens differ by more than K0's response to mu_w above
-// about 0.4. (Session 15, before the fix: -12%, +33%, +33%.)
+// (Session 15, before the fix: -12%, +33%, +33%.) With 8 specimens and
+// samples = 8: seed 3 -26.7%, seed 5 +48.3%. The cause, measured with plain
+// oedometer runs (tests/bench/effect_size/wall_k0.sh): K0 at 100 kPa in the
+// H/W 3 box is 0.55, 0.52, 0.50, 0.50, 0.49 at mu_w 0.2 ... 0.6, against a
+// standard error of 0.035 for a four-packing mean, so over the draw range
+// the data bound mu_w from below rather than fix it (docs/discrepancy.md).
+// Rough grains (kRough) keep K0 responding, but there the gain item fails
+// (27-37% at seeds 7, 3, 5).
 // One hidden mechanism (parameter `key` drawn uniformly in [lo, hi] with
 // `seed`, which also seeds the data) in the aspect-ratio design `g`,
 // diagnosed with the three disc candidates; dir: under the temp directory.
@@ -228,13 +231,15 @@ TEST(Diagnose, DISABLED_FindsHiddenRollingResistance) {
 //   seed 5, 8 specimens and samples = 8: Hertz named, gain 61.5%, dBIC
 //     -23.2, k_n 3.086e7 (-7.6%), but wall friction (52.6%) and rolling
 //     (54.7%) pass the gain too; 1384 simulations, 330 s.
-// Our reading: the 0.16 m sample weighs about 3.3 kPa at its base (2650
-// kg/m^3, solid fraction 0.8), as much as the lower series' load, and it
-// collapses by chance: the model's packings reach e(2 kPa) 0.22-0.29
-// against the data's 0.21. Not the whole story: a stiffer variant (k_n and
-// stresses x 10, 3 cm/s, seed 5) names wall friction, and Hertz gains -88%.
-// Next: measure the Hertz-minus-linear change of e against the packing
-// scatter in designs of negligible weight, before choosing the test's.
+// Measured with plain oedometer runs (tests/bench/effect_size/
+// hertz_linear.sh, eight packings): the best linear fit to the calibration
+// ranges (k_n 3.5e7) misses 2-20 kPa by 0.020 RMS, two standard errors of
+// an eight-packing mean; but the calibration SSE is not monotone in k_n
+// (1.29e-3, 2.63e-3, 2.15e-3 at 3.5e7, 4e7, 4.5e7), and at 4.5e7 the linear
+// law fits 2-20 kPa within 0.004: the objective's roughness is as large as
+// the Hertz signal. Not the sample's weight: a tenth of the density gives
+// the same scatter. A stiffer variant (k_n and stresses x 10, 3 cm/s, seed
+// 5) names wall friction, and Hertz gains -88%.
 SyntheticSpec stress_range_dataset(const ParamSet& hidden, std::uint64_t seed) {
   SyntheticSpec spec;
   spec.config_toml = disc_model(0.01);
