@@ -239,7 +239,10 @@ TEST(Diagnose, DISABLED_FindsHiddenRollingResistance) {
 // law fits 2-20 kPa within 0.004: the objective's roughness is as large as
 // the Hertz signal. Not the sample's weight: a tenth of the density gives
 // the same scatter. A stiffer variant (k_n and stresses x 10, 3 cm/s, seed
-// 5) names wall friction, and Hertz gains -88%.
+// 5) names wall friction, and Hertz gains -88%. Held out at 5-50 kPa with 8
+// specimens and samples = 8: seed 5 names Hertz (76%, k_n -7.6%), seed 7
+// names wall friction (87%; Hertz 53%, k_n +30.5%), and seed 3's softer
+// truth reaches e <= 0 below 50 kPa (docs/discrepancy.md).
 SyntheticSpec stress_range_dataset(const ParamSet& hidden, std::uint64_t seed) {
   SyntheticSpec spec;
   spec.config_toml = disc_model(0.01);
