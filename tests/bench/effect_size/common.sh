@@ -59,6 +59,15 @@ deposit_packing() {
   if [ "$rc" != 0 ] && [ "$rc" != 4 ]; then echo "error: $1: softgrain deposit exit $rc (see $1.log)" >&2; exit 1; fi
 }
 
+# deposit_packings N WIDTH COUNT GRAIN_MU KN DENSITY: dep1 ... depN (seeds 1 ... N),
+# linear contacts and mu_w 0.01, as the diagnosis tests prepare their packings.
+deposit_packings() {
+  for s in $(seq 1 "$1"); do
+    disc_config "$2" "$3" "$4" 0.01 linear "$5" "$s" "$6" > "dep$s.toml"
+    deposit_packing "dep$s"
+  done
+}
+
 # load_packing DEP_DIR CONFIG_TEXT OUT: the oedometer on DEP_DIR's final packing with the
 # loading-stage contact model CONFIG_TEXT (as the diagnosis loads its packings).
 load_packing() {

@@ -9,10 +9,7 @@ set -euo pipefail
 OUT=$1; RHO=${2:-2650}; N=${3:-8}
 mkdir -p "$OUT"; cd "$OUT"
 oedo_config 0.01 55000 0.0032 > oedo.toml
-for s in $(seq 1 "$N"); do
-  disc_config 0.16 63 0.1 0.01 linear 2e7 "$s" "$RHO" > "dep$s.toml"
-  deposit_packing "dep$s"
-done
+deposit_packings "$N" 0.16 63 0.1 2e7 "$RHO"
 for run in "hertz 3.34e7" "linear 3e7" "linear 3.5e7" "linear 4e7" "linear 4.5e7" "linear 6e7" "linear 8e7"; do
   set -- $run
   for s in $(seq 1 "$N"); do

@@ -8,10 +8,7 @@ set -euo pipefail
 OUT=$1; MU=${2:-0.1}; N=${3:-4}
 mkdir -p "$OUT"; cd "$OUT"
 oedo_config 0.03 105000 0.0028 > oedo.toml
-for s in $(seq 1 "$N"); do
-  disc_config 0.14 146 "$MU" 0.01 linear 2e8 "$s" 2650 > "dep$s.toml"
-  deposit_packing "dep$s"
-done
+deposit_packings "$N" 0.14 146 "$MU" 2e8 2650
 for w in 0.01 0.1 0.2 0.3 0.4 0.5 0.6; do
   for s in $(seq 1 "$N"); do
     load_packing "dep$s" "$(disc_config 0.14 146 "$MU" "$w" linear 2e8 "$s" 2650)" "o_${w}_$s"
