@@ -16,20 +16,19 @@ namespace fs = std::filesystem;
 
 namespace sg::app {
 
-std::vector<const Observation*> loading_rows(const Series& s) {
+namespace {
+
+std::vector<const Observation*> rows_of(const Series& s, Branch b) {
   std::vector<const Observation*> r;
   for (const Observation& o : s.rows)
-    if (o.branch == Branch::load) r.push_back(&o);
+    if (o.branch == b) r.push_back(&o);
   return r;
 }
 
-namespace {
-
-// Predicted minus measured at every loading row of s; NaN where there is no prediction.
+// Predicted minus measured at each of `rows`; NaN where there is no prediction.
 template <class Measured>
 std::vector<double> row_residuals(const std::map<std::string, std::vector<double>>& predicted, const Series& s,
-                                  Measured measured) {
-  const auto rows = loading_rows(s);
+                                  const std::vector<const Observation*>& rows, Measured measured) {
   std::vector<double> r(rows.size(), std::nan(""));
   const auto it = predicted.find(s.name);
   if (it == predicted.end()) return r;
@@ -37,15 +36,30 @@ std::vector<double> row_residuals(const std::map<std::string, std::vector<double
   return r;
 }
 
+double measured_e(const Observation& o) { return o.void_ratio; }
+double measured_k0(const Observation& o) { return o.sigma_h / o.sigma_v; }
+
 }  // namespace
 
+std::vector<const Observation*> loading_rows(const Series& s) { return rows_of(s, Branch::load); }
+std::vector<const Observation*> unloading_rows(const Series& s) { return rows_of(s, Branch::unload); }
+
 std::vector<double> residuals(const Evaluation& e, const Series& s) {
-  return row_residuals(e.predicted, s, [](const Observation& o) { return o.void_ratio; });
+  return row_residuals(e.predicted, s, loading_rows(s), measured_e);
 }
 
 std::vector<double> k0_residuals(const Evaluation& e, const Series& s) {
   if (!s.has_sigma_h) return {};
-  return row_residuals(e.k0, s, [](const Observation& o) { return o.sigma_h / o.sigma_v; });
+  return row_residuals(e.k0, s, loading_rows(s), measured_k0);
+}
+
+std::vector<double> unload_residuals(const Evaluation& e, const Series& s) {
+  return row_residuals(e.unload, s, unloading_rows(s), measured_e);
+}
+
+std::vector<double> unload_k0_residuals(const Evaluation& e, const Series& s) {
+  if (!s.has_sigma_h) return {};
+  return row_residuals(e.unload_k0, s, unloading_rows(s), measured_k0);
 }
 
 namespace {
@@ -123,28 +137,24 @@ class Evaluator {
     e.anchored = model_.anchored;
     std::size_t t = 0;
     for (const Series* s : series) {
-      const auto rows = loading_rows(*s);
-      std::vector<double> sum(rows.size(), 0), sum_k0(rows.size(), 0);
-      std::vector<int> n(rows.size(), 0);
+      std::vector<SimCurve> curves;
       for (int k = 1; k <= model_.samples; ++k, ++t) {
         if (codes[t] != 0) {
           ++e.failed;
           continue;
         }
-        const SimCurve c = read_curve(dirs[t] + "/oedometer");
-        if (k == 1) e.curve[s->name] = c;
-        for (std::size_t i = 0; i < rows.size(); ++i) {
-          const double v = curve_at(c, c.void_ratio, rows[i]->sigma_v);
-          if (std::isfinite(v)) sum[i] += v, sum_k0[i] += curve_at(c, c.sigma_h, rows[i]->sigma_v) / rows[i]->sigma_v, ++n[i];
-        }
+        curves.push_back(read_curve(dirs[t] + "/oedometer"));
+        if (k == 1) e.curve[s->name] = curves.back();
       }
       std::vector<double>& pr = e.predicted[s->name];
-      for (std::size_t i = 0; i < rows.size(); ++i) pr.push_back(n[i] ? sum[i] / n[i] : std::nan(""));
-      if (s->has_sigma_h)
-        for (std::size_t i = 0; i < rows.size(); ++i) e.k0[s->name].push_back(n[i] ? sum_k0[i] / n[i] : std::nan(""));
+      mean_over_packings(curves, loading_rows(*s), false, pr, s->has_sigma_h ? &e.k0[s->name] : nullptr);
+      const auto unloading = unloading_rows(*s);
+      if (!unloading.empty())
+        mean_over_packings(curves, unloading, true, e.unload[s->name], s->has_sigma_h ? &e.unload_k0[s->name] : nullptr);
       if (model_.anchored) {  // the simulated curve through the first measured point
-        const double shift = rows[0]->void_ratio - pr[0];
+        const double shift = s->rows.front().void_ratio - pr[0];
         for (double& v : pr) v += shift;
+        for (double& v : e.unload[s->name]) v += shift;
       }
     }
     if (!keep && e.failed == 0) fs::remove_all(dir);  // failed ones stay for their logs
@@ -155,6 +165,25 @@ class Evaluator {
   bool quiet() const { return quiet_; }
 
  private:
+  // e (and K0 into k0, if given) at each row, the mean over the packings
+  // whose curve reaches the row's stress (NaN where none does); unload:
+  // read on the unloading branch.
+  static void mean_over_packings(const std::vector<SimCurve>& curves, const std::vector<const Observation*>& rows,
+                                 bool unload, std::vector<double>& e, std::vector<double>* k0) {
+    for (const Observation* o : rows) {
+      double sum = 0, sum_k0 = 0;
+      int n = 0;
+      for (const SimCurve& c : curves) {
+        const double v = unload ? unload_at(c, c.unload.void_ratio, o->sigma_v) : curve_at(c, c.void_ratio, o->sigma_v);
+        if (!std::isfinite(v)) continue;
+        sum += v, ++n;
+        sum_k0 += (unload ? unload_at(c, c.unload.sigma_h, o->sigma_v) : curve_at(c, c.sigma_h, o->sigma_v)) / o->sigma_v;
+      }
+      e.push_back(n ? sum / n : std::nan(""));
+      if (k0) k0->push_back(n ? sum_k0 / n : std::nan(""));
+    }
+  }
+
   const Dataset& data_;
   const DiagnoseModel& model_;
   std::string dir_;
@@ -162,10 +191,12 @@ class Evaluator {
   int jobs_, count_ = 0, simulations_ = 0;
 };
 
-// Sums of squared residuals of e and of K0 (a level, never anchored).
+// Sums of squared residuals of e and of K0 (a level, never anchored), over
+// the loading and unloading rows; sse_unload, n_unload: the unloading rows'
+// share of sse, n.
 struct Misfit {
-  double sse = 0, sse_k0 = 0;
-  int n = 0, n_k0 = 0;
+  double sse = 0, sse_k0 = 0, sse_unload = 0;
+  int n = 0, n_k0 = 0, n_unload = 0;
 };
 
 Misfit misfit(const Evaluation& e, const std::vector<const Series*>& series) {
@@ -180,7 +211,10 @@ Misfit misfit(const Evaluation& e, const std::vector<const Series*>& series) {
   for (const Series* sr : series) {
     add(residuals(e, *sr), e.anchored ? 1 : 0, m.sse, m.n);
     add(k0_residuals(e, *sr), 0, m.sse_k0, m.n_k0);
+    add(unload_residuals(e, *sr), 0, m.sse_unload, m.n_unload);
+    add(unload_k0_residuals(e, *sr), 0, m.sse_k0, m.n_k0);
   }
+  m.sse += m.sse_unload, m.n += m.n_unload;
   return m;
 }
 
@@ -305,6 +339,8 @@ Fit calibrate(Evaluator& ev, const std::string& label, const std::vector<FreePar
   fit.rmse_held = root(h.sse, h.n), fit.n_held = h.n;
   fit.sse_cal_k0 = c.sse_k0, fit.n_cal_k0 = c.n_k0, fit.rmse_cal_k0 = root(c.sse_k0, c.n_k0);
   fit.rmse_held_k0 = root(h.sse_k0, h.n_k0), fit.n_held_k0 = h.n_k0;
+  fit.rmse_cal_unload = root(c.sse_unload, c.n_unload), fit.n_cal_unload = c.n_unload;
+  fit.rmse_held_unload = root(h.sse_unload, h.n_unload), fit.n_held_unload = h.n_unload;
   // n log(SSE / n) per observable (the likelihood above) + k log(n).
   const double n = std::max(c.n + c.n_k0, 1);
   fit.bic = neg2_log_likelihood(c) - (c.n ? c.n * std::log(c.n) : 0.0) - (c.n_k0 ? c.n_k0 * std::log(c.n_k0) : 0.0) +
@@ -432,6 +468,26 @@ std::vector<const Series*> pick(const Dataset& d, const std::vector<std::string>
   return s;
 }
 
+// The simulator's oedometer runs one unload-reload cycle (series_oedometer):
+// a series may end with one unloading branch that starts below its largest
+// loading stress; a reload after it is not simulated.
+void check_branches(const Series& s) {
+  double peak = 0;
+  bool unloading = false;
+  for (const Observation& o : s.rows) {
+    if (o.branch == Branch::load) {
+      if (unloading)
+        throw InputError(s.file, o.line, "branch",
+                         "a reload after unloading is not simulated: a series may end with one unloading branch");
+      peak = std::max(peak, o.sigma_v);
+    } else if (!unloading) {
+      unloading = true;
+      if (!(o.sigma_v < peak))
+        throw InputError(s.file, o.line, "sigma_v", "the unloading branch must start below the largest loading stress");
+    }
+  }
+}
+
 }  // namespace
 
 double held_out_gain(const Fit& base, const Fit& ext) {
@@ -454,6 +510,7 @@ void check_diagnosis_inputs(const Dataset& data, const DiagnoseModel& model) {
     if (!data.find(n)) throw InputError(model.source, 0, "calibration.series", "no series \"" + n + "\" in " + data.source);
   if (model.calibration.size() >= data.series.size())
     throw InputError(model.source, 0, "calibration.series", "every series is used for calibration: hold at least one out");
+  for (const Series& s : data.series) check_branches(s);
   for (const Series& s : data.series)
     if (s.protocol.soft_diameter != s.protocol.diameter)
       throw InputError(s.file, 0, "soft_diameter", "the simulator deposits one size distribution so far: soft_diameter must equal diameter");

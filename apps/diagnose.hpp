@@ -21,6 +21,8 @@ struct Evaluation {
   std::vector<double> values;                           // parameter values (free, then the mechanism's)
   std::map<std::string, std::vector<double>> predicted; // per series, per loading row; NaN: not reached
   std::map<std::string, std::vector<double>> k0;        // per series with sigma_h, per loading row; NaN: not reached
+  std::map<std::string, std::vector<double>> unload;    // per series with an unloading branch, per unloading row
+  std::map<std::string, std::vector<double>> unload_k0; // the same, of K0, where the series has sigma_h
   std::map<std::string, SimCurve> curve;                // per series, the first packing's curve (plots)
   int failed = 0;                                       // simulations that stopped with an error
   bool anchored = false;                                // curves shifted through the first measured point (row 0 is not a residual)
@@ -37,6 +39,9 @@ struct Fit {
   // Of K0, on the series with sigma_h (n = 0: none).
   double sse_cal_k0 = 0, rmse_cal_k0 = 0, rmse_held_k0 = 0;
   int n_cal_k0 = 0, n_held_k0 = 0;
+  // Of e on the unloading rows alone (they are also in the sums above).
+  double rmse_cal_unload = 0, rmse_held_unload = 0;
+  int n_cal_unload = 0, n_held_unload = 0;
 };
 
 struct CandidateScore {
@@ -67,7 +72,8 @@ void check_diagnosis_inputs(const Dataset& data, const DiagnoseModel& model);
 
 Diagnosis run_diagnosis(const Dataset& data, const DiagnoseModel& model, const std::string& out_dir, bool quiet);
 
-// report.md, report.json, fit.png, residuals.png (and fit_k0.png where the data have sigma_h) in out_dir.
+// report.md, report.json, curves.csv (measured and predicted per row), fit.png, residuals.png (and
+// fit_k0.png where the data have sigma_h) in out_dir.
 void write_diagnosis_report(const Diagnosis& d, const Dataset& data, const std::string& out_dir);
 
 // Residuals (model - measured) of loading rows of one series; NaN where the
@@ -75,6 +81,9 @@ void write_diagnosis_report(const Diagnosis& d, const Dataset& data, const std::
 std::vector<double> residuals(const Evaluation& e, const Series& s);
 // Of K0 = sigma_h / sigma_v; empty where the series has no sigma_h.
 std::vector<double> k0_residuals(const Evaluation& e, const Series& s);
+// The same two on the unloading rows (empty where the series has none).
+std::vector<double> unload_residuals(const Evaluation& e, const Series& s);
+std::vector<double> unload_k0_residuals(const Evaluation& e, const Series& s);
 
 // The held-out error of an extension against its baseline: the RMS of the
 // held-out residuals of e and K0, each in units of its noise scale, the
@@ -82,5 +91,6 @@ std::vector<double> k0_residuals(const Evaluation& e, const Series& s);
 // alone it is the ratio of the held-out RMSEs of e.
 double held_out_gain(const Fit& base, const Fit& ext);
 std::vector<const Observation*> loading_rows(const Series& s);
+std::vector<const Observation*> unloading_rows(const Series& s);
 
 }  // namespace sg::app

@@ -1,4 +1,4 @@
-// report.md, report.json and the figures of `softgrain diagnose`.
+// report.md, report.json, curves.csv and the figures of `softgrain diagnose`.
 #include "apps/diagnose.hpp"
 #include "apps/plot.hpp"
 #include "apps/run_figures.hpp"
@@ -38,6 +38,11 @@ Json fit_json(const Fit& f) {
         .num("sse_k0_calibration", f.sse_cal_k0)
         .integer("points_k0_calibration", f.n_cal_k0)
         .integer("points_k0_held_out", f.n_held_k0);
+  if (f.n_cal_unload + f.n_held_unload > 0)
+    j.num("rmse_unloading_calibration", f.rmse_cal_unload)
+        .num("rmse_unloading_held_out", f.rmse_held_unload)
+        .integer("points_unloading_calibration", f.n_cal_unload)
+        .integer("points_unloading_held_out", f.n_held_unload);
   j.num("bic", f.bic)
       .integer("evaluations", f.evaluations)
       .integer("failed_simulations_at_optimum", f.all.failed);
@@ -79,9 +84,13 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
     << ", held-out " << d.baseline.rmse_held;
   if (d.baseline.n_cal_k0 + d.baseline.n_held_k0 > 0)
     o << "; of K0: calibration " << d.baseline.rmse_cal_k0 << ", held-out " << d.baseline.rmse_held_k0;
+  if (d.baseline.n_cal_unload + d.baseline.n_held_unload > 0)
+    o << "; of e on the unloading rows alone: calibration " << d.baseline.rmse_cal_unload << ", held-out "
+      << d.baseline.rmse_held_unload;
   o << " (" << d.baseline.evaluations << " evaluations).\n\n"
-    << "| series | soft fraction | piston speed [m/s] | H/W | points | mean residual | RMSE | mean K0 residual | K0 RMSE |\n"
-       "|---|---|---|---|---|---|---|---|---|\n";
+    << "| series | soft fraction | piston speed [m/s] | H/W | points | mean residual | RMSE | mean K0 residual | K0 RMSE "
+       "| unloading points | unloading mean residual | unloading RMSE |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   auto stats = [](const std::vector<double>& r, std::ostringstream& out) {
     double m = 0, q = 0;
     int n = 0;
@@ -96,10 +105,14 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
       << s.protocol.height / s.protocol.width << " | " << r.size() << " | ";
     stats(r, o);
     stats(k0_residuals(d.baseline.all, s), o);
+    const std::vector<double> u = unload_residuals(d.baseline.all, s);
+    o << u.size() << " | ";
+    stats(u, o);
     o << "\n";
   }
   o << "\nResiduals are model minus measured void ratio (and K0 = sigma_h / sigma_v where a series has sigma_h) at the "
-       "measured stresses (loading branch).\n\n"
+       "measured stresses, on the loading rows and, where a series has them, on the unloading rows (the simulated "
+       "unloading branch of one unload-reload cycle); the signature shares use the loading rows.\n\n"
     << "## Candidate causes, ranked by residual signature\n\n"
     << "| mechanism | signature share | tested | held-out RMSE of e | gain | dBIC | parameters |\n|---|---|---|---|---|---|---|\n";
   for (const CandidateScore& c : d.candidates) {
@@ -138,30 +151,38 @@ Json report_json(const Diagnosis& d) {
 }
 
 // One observable against log10(sigma_v / kPa): measured (solid), baseline
-// (dashed), extended (solid, lighter). k0: K0 on the series with sigma_h,
-// else e.
+// (dashed), extended (solid, lighter); unloading rows as their own lines
+// ("unloading" in the legend). k0: K0 on the series with sigma_h, else e.
 cv::Mat3b fit_figure(const Diagnosis& d, const Dataset& data, bool k0) {
   std::vector<app::Series> lines;
   double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
   const Fit* ext = named_fit(d);
+  auto predicted_of = [k0](const Fit& f, bool unload) -> const std::map<std::string, std::vector<double>>& {
+    return unload ? (k0 ? f.all.unload_k0 : f.all.unload) : (k0 ? f.all.k0 : f.all.predicted);
+  };
   int k = 0;
   for (const sg::Series& s : data.series) {
     if (k0 && !s.has_sigma_h) continue;
-    app::Series m{s.name + " measured", {}, {}, palette(k), false};
-    for (const Observation* o : loading_rows(s)) {
-      m.x.push_back(std::log10(o->sigma_v / 1e3)), m.y.push_back(k0 ? o->sigma_h / o->sigma_v : o->void_ratio);
-      x0 = std::min(x0, m.x.back()), x1 = std::max(x1, m.x.back()), y0 = std::min(y0, m.y.back()), y1 = std::max(y1, m.y.back());
-    }
-    lines.push_back(m);
-    for (const Fit* f : {&d.baseline, ext}) {
-      if (!f) continue;
-      const auto& predicted = k0 ? f->all.k0 : f->all.predicted;
-      const auto it = predicted.find(s.name);
-      if (it == predicted.end()) continue;
-      app::Series p{s.name + (f == &d.baseline ? " baseline" : " extended"), {}, {}, palette(k) * 0.6, f == &d.baseline};
-      for (std::size_t i = 0; i < it->second.size(); ++i)
-        if (std::isfinite(it->second[i])) p.x.push_back(m.x[i]), p.y.push_back(it->second[i]), y0 = std::min(y0, p.y.back()), y1 = std::max(y1, p.y.back());
-      lines.push_back(p);
+    for (const bool unload : {false, true}) {
+      const auto rows = unload ? unloading_rows(s) : loading_rows(s);
+      if (rows.empty()) continue;
+      const std::string branch = unload ? " unloading" : "";
+      app::Series m{s.name + branch + " measured", {}, {}, palette(k), false};
+      for (const Observation* o : rows) {
+        m.x.push_back(std::log10(o->sigma_v / 1e3)), m.y.push_back(k0 ? o->sigma_h / o->sigma_v : o->void_ratio);
+        x0 = std::min(x0, m.x.back()), x1 = std::max(x1, m.x.back()), y0 = std::min(y0, m.y.back()), y1 = std::max(y1, m.y.back());
+      }
+      lines.push_back(m);
+      for (const Fit* f : {&d.baseline, ext}) {
+        if (!f) continue;
+        const auto& predicted = predicted_of(*f, unload);
+        const auto it = predicted.find(s.name);
+        if (it == predicted.end()) continue;
+        app::Series p{s.name + branch + (f == &d.baseline ? " baseline" : " extended"), {}, {}, palette(k) * 0.6, f == &d.baseline};
+        for (std::size_t i = 0; i < it->second.size(); ++i)
+          if (std::isfinite(it->second[i])) p.x.push_back(m.x[i]), p.y.push_back(it->second[i]), y0 = std::min(y0, p.y.back()), y1 = std::max(y1, p.y.back());
+        lines.push_back(p);
+      }
     }
     ++k;
   }
@@ -179,17 +200,21 @@ cv::Mat3b residual_figure(const Diagnosis& d, const Dataset& data) {
   const Fit* ext = named_fit(d);
   int k = 0;
   for (const sg::Series& s : data.series) {
-    const auto rows = loading_rows(s);
-    for (const Fit* f : {&d.baseline, ext}) {
-      if (!f) continue;
-      const std::vector<double> r = residuals(f->all, s);
-      app::Series p{s.name + (f == &d.baseline ? " baseline" : " extended"), {}, {}, palette(k), f == &d.baseline};
-      for (std::size_t i = 0; i < r.size(); ++i)
-        if (std::isfinite(r[i])) {
-          p.x.push_back(std::log10(rows[i]->sigma_v / 1e3)), p.y.push_back(r[i]);
-          x0 = std::min(x0, p.x.back()), x1 = std::max(x1, p.x.back()), y = std::max(y, std::abs(r[i]));
-        }
-      lines.push_back(p);
+    for (const bool unload : {false, true}) {
+      const auto rows = unload ? unloading_rows(s) : loading_rows(s);
+      if (rows.empty()) continue;
+      for (const Fit* f : {&d.baseline, ext}) {
+        if (!f) continue;
+        const std::vector<double> r = unload ? unload_residuals(f->all, s) : residuals(f->all, s);
+        app::Series p{s.name + (unload ? " unloading" : "") + (f == &d.baseline ? " baseline" : " extended"), {}, {},
+                      palette(k), f == &d.baseline};
+        for (std::size_t i = 0; i < r.size(); ++i)
+          if (std::isfinite(r[i])) {
+            p.x.push_back(std::log10(rows[i]->sigma_v / 1e3)), p.y.push_back(r[i]);
+            x0 = std::min(x0, p.x.back()), x1 = std::max(x1, p.x.back()), y = std::max(y, std::abs(r[i]));
+          }
+        lines.push_back(p);
+      }
     }
     ++k;
   }
@@ -198,11 +223,39 @@ cv::Mat3b residual_figure(const Diagnosis& d, const Dataset& data) {
   return line_plot(a, lines, {900, 640});
 }
 
+// curves.csv: every measured row beside the baseline's and the named
+// extension's prediction (nan: none, or not reached), to plot in Python.
+std::string curves_csv(const Diagnosis& d, const Dataset& data) {
+  const Fit* ext = named_fit(d);
+  std::ostringstream o;
+  o.precision(8);
+  o << "series,branch,sigma_v_Pa,measured_e,baseline_e,extended_e,measured_k0,baseline_k0,extended_k0\n";
+  auto at = [](const std::map<std::string, std::vector<double>>& m, const std::string& s, std::size_t i) {
+    const auto it = m.find(s);
+    return it != m.end() && i < it->second.size() ? it->second[i] : std::nan("");
+  };
+  auto num = [&o](double v) { std::isfinite(v) ? o << ',' << v : o << ",nan"; };
+  for (const sg::Series& s : data.series)
+    for (const bool unload : {false, true}) {
+      const auto rows = unload ? unloading_rows(s) : loading_rows(s);
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        o << s.name << ',' << (unload ? "unload" : "load");
+        num(rows[i]->sigma_v), num(rows[i]->void_ratio);
+        for (const Fit* f : {&d.baseline, ext}) num(f ? at(unload ? f->all.unload : f->all.predicted, s.name, i) : std::nan(""));
+        num(s.has_sigma_h ? rows[i]->sigma_h / rows[i]->sigma_v : std::nan(""));
+        for (const Fit* f : {&d.baseline, ext}) num(f ? at(unload ? f->all.unload_k0 : f->all.k0, s.name, i) : std::nan(""));
+        o << '\n';
+      }
+    }
+  return o.str();
+}
+
 }  // namespace
 
 void write_diagnosis_report(const Diagnosis& d, const Dataset& data, const std::string& out) {
   write_file_atomic(out + "/report.md", markdown(d, data));
   write_file_atomic(out + "/report.json", report_json(d).dump(2) + "\n");
+  write_file_atomic(out + "/curves.csv", curves_csv(d, data));
   write_png(fit_figure(d, data, false), out + "/fit.png", true);
   if (has_k0(data))
     write_png(fit_figure(d, data, true), out + "/fit_k0.png", true);

@@ -50,12 +50,25 @@ OedometerConfig series_oedometer(const Series& s, const DepositionConfig& dep) {
   c.max_depth_fraction = dep.max_depth_fraction;
   c.source = s.file;
   c.velocity = s.protocol.piston_speed;
-  double top = 0;
-  for (const Observation& o : s.rows) top = std::max(top, o.sigma_v);
+  double top = 0, peak = 0, bottom = std::numeric_limits<double>::infinity();
+  for (const Observation& o : s.rows) {
+    top = std::max(top, o.sigma_v);
+    if (o.branch == Branch::load) peak = std::max(peak, o.sigma_v);
+    else bottom = std::min(bottom, o.sigma_v);
+  }
   c.max_stress = 1.05 * top;
   c.max_strain = 0.6;
   c.output_interval = 2e-4 * s.protocol.height / s.protocol.piston_speed;  // [s] a row per 2e-4 of strain
   c.max_time = 0.6 * s.protocol.height / s.protocol.piston_speed + 1;
+  if (std::isfinite(bottom)) {
+    // The measured unloading starts at the largest loading stress; 5% below
+    // its smallest stress the piston turns again, reloads past the peak and
+    // stops at max_stress. The extra travel (the rebound, twice) is bounded
+    // by another 0.3 of strain.
+    c.unload_at = peak;
+    c.unload_to = 0.95 * bottom;
+    c.max_time += 0.3 * s.protocol.height / s.protocol.piston_speed;
+  }
   // A diagnosis reads only the e(sigma_v) curve of timeseries.csv: the
   // pore-network permeability of the first and last rows (a fifth of a
   // 100-disc run's wall time) and the interval checkpoints are not needed.
@@ -78,16 +91,38 @@ void compress_packing(const DepositionConfig& dep, const OedometerConfig& oedo, 
   run_oedometer(oedo, p, o);
 }
 
+namespace {
+
+void add_point(CurvePoints& p, const OedometerRecord& q) {
+  p.sigma_v.push_back(q.sigma_v);
+  p.void_ratio.push_back(q.void_ratio);
+  p.sigma_h.push_back(q.sigma_h);
+}
+
+// values at sigma in [xs.front(), xs.back()] (xs increasing), linear in log10(sigma).
+double interpolate_log(const std::vector<double>& xs, const std::vector<double>& values, double sigma) {
+  const auto it = std::lower_bound(xs.begin(), xs.end(), sigma);
+  const std::size_t j = std::clamp<std::size_t>(static_cast<std::size_t>(it - xs.begin()), 1, xs.size() - 1);
+  const double l0 = std::log10(xs[j - 1]), l1 = std::log10(xs[j]);
+  const double t = l1 > l0 ? (std::log10(sigma) - l0) / (l1 - l0) : 0;
+  return values[j - 1] + t * (values[j] - values[j - 1]);
+}
+
+}  // namespace
+
 SimCurve read_curve(const std::string& dir) {
   SimCurve c;
-  double top = 0;
+  double top = 0, bottom = std::numeric_limits<double>::infinity();
   for (const OedometerRecord& q : read_oedometer_series(dir + "/timeseries.csv")) {
+    if (q.branch == OedometerBranch::unload) {
+      if (q.sigma_v < bottom && q.sigma_v > 0) bottom = q.sigma_v, add_point(c.unload, q);
+      continue;
+    }
     if (!(q.sigma_v > top)) continue;  // upper envelope of the loading
     top = q.sigma_v;
-    c.sigma_v.push_back(q.sigma_v);
-    c.void_ratio.push_back(q.void_ratio);
-    c.sigma_h.push_back(q.sigma_h);
+    add_point(c, q);
   }
+  for (std::vector<double>* v : {&c.unload.sigma_v, &c.unload.void_ratio, &c.unload.sigma_h}) std::reverse(v->begin(), v->end());
   return c;
 }
 
@@ -97,11 +132,16 @@ double curve_at(const SimCurve& c, const std::vector<double>& values, double sig
   // Below the first recorded stress the sample has not been loaded further
   // than at that record (the piston's first contact can jump past it).
   if (sigma <= c.sigma_v.front()) return values.front();
-  const auto it = std::lower_bound(c.sigma_v.begin(), c.sigma_v.end(), sigma);
-  const std::size_t j = std::max<std::size_t>(1, static_cast<std::size_t>(it - c.sigma_v.begin()));
-  const double l0 = std::log10(c.sigma_v[j - 1]), l1 = std::log10(c.sigma_v[j]);
-  const double t = l1 > l0 ? (std::log10(sigma) - l0) / (l1 - l0) : 0;
-  return values[j - 1] + t * (values[j] - values[j - 1]);
+  return interpolate_log(c.sigma_v, values, sigma);
+}
+
+double unload_at(const SimCurve& c, const std::vector<double>& values, double sigma) {
+  const std::vector<double>& xs = c.unload.sigma_v;
+  if (xs.size() < 2 || sigma < xs.front()) return std::numeric_limits<double>::quiet_NaN();
+  // Above the first unloading record: the stress the piston turned at (the
+  // peak's dynamic overshoot lies on the loading record).
+  if (sigma >= xs.back()) return values.back();
+  return interpolate_log(xs, values, sigma);
 }
 
 }  // namespace sg

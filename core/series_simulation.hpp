@@ -36,9 +36,10 @@ struct ParamSet {
 // (naming the base config) when an override is rejected.
 DepositionConfig series_deposition(const ModelSpec& m, const ParamSet& p, const Series& s, std::int64_t seed);
 // The oedometer: the series' piston speed, up to 1.05 x its largest stress,
-// with the model's penetration bound.
+// with the model's penetration bound. A series with an unloading branch
+// gets one cycle ([cycle]): the piston reverses at the largest loading
+// stress, unloads to below the smallest unloading stress, then reloads.
 OedometerConfig series_oedometer(const Series& s, const DepositionConfig& dep);
-
 // Loads a deposited packing (RUN_DIR of a deposit) with the model `dep`
 // instead of the one it was deposited with (same bodies; other contact
 // parameters): dir/packing gets dep's config.toml and the packing's
@@ -47,14 +48,26 @@ OedometerConfig series_oedometer(const Series& s, const DepositionConfig& dep);
 void compress_packing(const DepositionConfig& dep, const OedometerConfig& oedo, const std::string& packing_dir,
                       const std::string& dir, int threads = 1);
 
-// The simulated loading curve: the records where sigma_v reaches a new
-// maximum (the upper envelope, so dynamic stress drops do not fold it).
-struct SimCurve {
+// Points of one branch of a simulated curve, sigma_v increasing.
+struct CurvePoints {
   std::vector<double> sigma_v, void_ratio, sigma_h;  // [Pa], [-], [Pa]
 };
+
+// The simulated curve. Loading: the records where sigma_v reaches a new
+// maximum (the upper envelope, so dynamic stress drops do not fold it).
+// unload: the unloading branch's records where sigma_v reaches a new
+// minimum (its lower envelope), stored in increasing sigma_v; empty
+// without a cycle.
+struct SimCurve : CurvePoints {
+  CurvePoints unload;
+};
 SimCurve read_curve(const std::string& oedometer_dir);  // InputError if unreadable
-// Interpolated in log10(sigma_v); the first value below the first record,
-// NaN above the largest simulated stress.
+// Of the loading: interpolated in log10(sigma_v); the first value below the
+// first record, NaN above the largest simulated stress.
 double curve_at(const SimCurve& c, const std::vector<double>& values, double sigma_v);
+// Of the unloading branch (values: of c.unload): interpolated in
+// log10(sigma_v); the first unloading value above the branch's start, NaN
+// below the smallest stress it reached (or without a branch).
+double unload_at(const SimCurve& c, const std::vector<double>& values, double sigma_v);
 
 }  // namespace sg

@@ -36,10 +36,11 @@ struct Files {
 };
 
 // d: one directory per test (ctest runs the tests of this file side by side).
-Files setup(const std::string& model_text, const std::string& csv = kCsv, const std::string& d = "sg_diagnose_cli") {
+Files setup(const std::string& model_text, const std::string& csv = kCsv, const std::string& d = "sg_diagnose_cli",
+            const std::string& manifest = kManifest) {
   write_temp_file(d, "a.csv", csv);
   write_temp_file(d, "base.toml", "[grains]\nrigid_shape = \"disk\"\n");
-  Files f{write_temp_file(d, "dataset.toml", kManifest), write_temp_file(d, "model.toml", model_text), temp_file(d, "out")};
+  Files f{write_temp_file(d, "dataset.toml", manifest), write_temp_file(d, "model.toml", model_text), temp_file(d, "out")};
   std::filesystem::remove_all(f.out);
   return f;
 }
@@ -66,6 +67,20 @@ TEST(DiagnoseCli, BadModelOrDataStopsBeforeAnythingRuns) {
                    "calibration.series: no series \"zz\"");
   expect_one_error(setup(kModel, "sigma_v,void_ratio\n1,0.3\n2,NaN\n4,0.27\n"), "a.csv:3: void_ratio: NaN");
   expect_one_error(setup("[model]\nconfig = \"nothere.toml\"\n"), "model.config: not found");
+}
+
+// The format allows any sequence of branches; the diagnosis simulates one
+// unload-reload cycle, so a series may end with one unloading branch below
+// its largest loading stress, and anything else is named before a run.
+TEST(DiagnoseCli, UnloadingTheSimulatorCannotRunIsNamed) {
+  std::string manifest = kManifest;
+  for (std::size_t at = 0; (at = manifest.find("void_ratio = \"-\" }", at)) != std::string::npos; at += 10)
+    manifest.replace(at, 18, "void_ratio = \"-\", branch = \"-\" }");
+  const std::string d = "sg_diagnose_cli_branch";
+  expect_one_error(setup(kModel, "sigma_v,void_ratio,branch\n1,0.3,load\n4,0.27,load\n2,0.275,unload\n3,0.274,load\n", d, manifest),
+                   "a.csv:5: branch: a reload after unloading is not simulated");
+  expect_one_error(setup(kModel, "sigma_v,void_ratio,branch\n1,0.3,load\n4,0.27,load\n5,0.27,unload\n", d, manifest),
+                   "a.csv:4: sigma_v: the unloading branch must start below the largest loading stress");
 }
 
 // The example of docs/user_guide.md section 7 reads and checks without error

@@ -22,6 +22,7 @@ struct SyntheticSeries {
   std::string name;
   SeriesProtocol protocol;
   std::vector<double> sigma_v;  // [Pa] where the curve is sampled (increasing)
+  std::vector<double> unload_sigma_v = {};  // [Pa] then on one unloading branch (decreasing, below the last sigma_v)
 };
 
 struct SyntheticSpec {
@@ -62,6 +63,7 @@ inline std::string write_synthetic_dataset(const SyntheticSpec& spec, const std:
     s.protocol = q.protocol;
     s.has_sigma_h = spec.k0_noise >= 0;
     for (double sv : q.sigma_v) s.rows.push_back({sv, 0.25, std::nan(""), Branch::load, 0});  // e0 guess: grain count
+    for (double sv : q.unload_sigma_v) s.rows.push_back({sv, 0.25, std::nan(""), Branch::unload, 0});
     const DepositionConfig sized = series_deposition(truth, ParamSet{}, s, 0);
     const double solids = sized.count * mean_grain_area(sized);  // [m^2] of every specimen
     std::vector<double> e(s.rows.size(), 0), k0(s.rows.size(), 0);
@@ -79,10 +81,12 @@ inline std::string write_synthetic_dataset(const SyntheticSpec& spec, const std:
       compress_packing(dep, series_oedometer(s, dep), run + "/deposit", run);
       const SimCurve c = read_curve(run + "/oedometer");
       for (std::size_t i = 0; i < s.rows.size(); ++i) {
-        const double v = curve_at(c, c.void_ratio, s.rows[i].sigma_v);
+        const double sv = s.rows[i].sigma_v;
+        const bool load = s.rows[i].branch == Branch::load;
+        const double v = load ? curve_at(c, c.void_ratio, sv) : unload_at(c, c.unload.void_ratio, sv);
         if (!std::isfinite(v)) throw std::runtime_error("synthetic series " + q.name + " did not reach its stresses");
         e[i] += v / spec.specimens;
-        k0[i] += curve_at(c, c.sigma_h, s.rows[i].sigma_v) / s.rows[i].sigma_v / spec.specimens;
+        k0[i] += (load ? curve_at(c, c.sigma_h, sv) : unload_at(c, c.unload.sigma_h, sv)) / sv / spec.specimens;
       }
     }
     std::normal_distribution<double> unit(0, 1);

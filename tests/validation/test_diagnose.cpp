@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -209,6 +210,103 @@ constexpr Design kRough{2e8, 10000, 100000, 0.03, true, 20, 0.02, "\"hw05\", \"h
 
 TEST(Diagnose, DISABLED_FindsHiddenRollingResistance) {
   expect_aspect_ratio_diagnosis_finds("rolling_resistance", "contact.rolling_mu", 0.1, 0.4, 9, kRough, "sg_diag_rolling");
+}
+
+// An unloading branch from the top at every other loading stress, down to
+// the first (of 9: the 7th, 5th, 3rd and 1st), decreasing.
+std::vector<double> unloading_stresses(const std::vector<double>& load) {
+  std::vector<double> u;
+  for (std::size_t i = load.size() - 3; i < load.size(); i -= 2) u.push_back(load[i]);
+  return u;
+}
+
+// The rows of OUT/curves.csv: series, branch, sigma_v, measured e and the
+// baseline's e.
+struct CurveRow {
+  std::string series, branch;
+  double sigma_v, measured, baseline;
+};
+std::vector<CurveRow> read_curves(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<CurveRow> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string c[5];
+    for (std::string& x : c) std::getline(ss, x, ',');
+    rows.push_back({c[0], c[1], std::stod(c[2]), std::stod(c[3]), std::stod(c[4])});
+  }
+  return rows;
+}
+
+// An unloading branch is compared, not dropped (docs/dataset.md): each
+// series of the stiff design (no hidden mechanism: the truth is the
+// baseline's model) is loaded to 100 kPa and unloaded to 10 kPa at four of
+// its loading stresses, and the diagnosis must predict the unloading rows
+// from its own unload-reload cycle. At a given stress the unloading e lies
+// below the loading e by the plastic compaction (the rearrangement that
+// unloading does not undo). Pass: that hysteresis is resolved in the data
+// (mean gap > 5x the noise on e), and the baseline predicts the rebound,
+// the change of e along the unloading from the turning point (the 100 kPa
+// row), with at most half the RMS error it would have if it read the
+// unloading rows off its own loading curve. Not simulating the branch (a
+// missing stress costs 0.5) fails it too. The rebound, not e itself: with
+// compare = "change" the held-out series carries its loading level error
+// (here +0.015, from its noisy first point) into the unloading rows, which
+// is not the branch's error. (A first version with 2 specimens compared e
+// itself against a third of the hysteresis, and failed for that reason:
+// held-out unloading RMSE 0.0145, loading 0.0207, hysteresis 0.0157.)
+TEST(Diagnose, PredictsTheUnloadingBranch) {
+  const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_unload").string();
+  const Design g = kStiff;
+  SyntheticSpec spec;
+  spec.config_toml = disc_model(0.01, g.kn, g.mu);
+  spec.noise = 0.002;
+  spec.k0_noise = g.k0_noise;
+  spec.seed = 13;
+  spec.specimens = 4;
+  const std::vector<double> load = log_stresses(g.lo, g.hi, 9);
+  spec.series.push_back({"hw05", oedometer(0.32, 0.16, g.speed), load, unloading_stresses(load)});
+  spec.series.push_back({"hw10", oedometer(0.16, 0.16, g.speed), load, unloading_stresses(load)});
+  const std::string manifest = write_synthetic_dataset(spec, dir);
+  std::ofstream(dir + "/base.toml") << disc_model(0.01, g.kn, g.mu);
+  std::ofstream(dir + "/model.toml") << "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [" << g.kn / 4 << ", "
+                                     << 5 * g.kn << "]\n[calibration]\nseries = [\"hw05\"]\n"
+                                     << "[diagnose]\ncandidates = [\"wall_friction\"]\nsamples = 4\nmax_evaluations = 8\n";
+  const CliResult r = run_cli("diagnose " + manifest + " --model " + dir + "/model.toml -o " + dir + "/out --force");
+  std::printf("%s\n", r.out.c_str());
+  ASSERT_EQ(r.code, 0);
+  const std::string report = read_text(dir + "/out/report.json");
+  EXPECT_EQ(json_number(report, "\"baseline\"", "points_unloading_calibration"), 4);
+  EXPECT_EQ(json_number(report, "\"baseline\"", "points_unloading_held_out"), 4);
+  // Each unloading row against the loading rows of the same series at its
+  // stress and at the turning point (100 kPa).
+  const std::vector<CurveRow> rows = read_curves(dir + "/out/curves.csv");
+  auto loading = [&](const CurveRow& u, double sigma) {
+    const auto l = std::find_if(rows.begin(), rows.end(), [&](const CurveRow& q) {
+      return q.series == u.series && q.branch == "load" && std::abs(q.sigma_v / sigma - 1) < 1e-6;
+    });
+    EXPECT_NE(l, rows.end()) << u.series << " " << sigma;
+    return l == rows.end() ? CurveRow{} : *l;
+  };
+  double gap = 0, sim = 0, off_loading = 0;
+  int n = 0;
+  for (const CurveRow& u : rows) {
+    if (u.branch != "unload") continue;
+    const CurveRow l = loading(u, u.sigma_v), turn = loading(u, g.hi);
+    const double measured = u.measured - turn.measured;  // the rebound
+    gap += l.measured - u.measured;
+    sim += std::pow(u.baseline - turn.baseline - measured, 2);
+    off_loading += std::pow(l.baseline - turn.baseline - measured, 2);
+    ++n;
+  }
+  ASSERT_EQ(n, 8);
+  gap /= n, sim = std::sqrt(sim / n), off_loading = std::sqrt(off_loading / n);
+  std::printf("[unload] measured hysteresis %.4f; RMS error of the baseline's rebound %.4f, of its loading curve read "
+              "as the rebound %.4f\n", gap, sim, off_loading);
+  EXPECT_GT(gap, 5 * spec.noise);
+  EXPECT_LT(sim, 0.5 * off_loading);
 }
 
 // Hidden Hertz contacts. The truth: f_n = k_n L d sqrt(d / 1 mm) with k_n
