@@ -340,7 +340,13 @@ TEST(Diagnose, PredictsTheUnloadingBranch) {
 // 5) names wall friction, and Hertz gains -88%. Held out at 5-50 kPa with 8
 // specimens and samples = 8: seed 5 names Hertz (76%, k_n -7.6%), seed 7
 // names wall friction (87%; Hertz 53%, k_n +30.5%), and seed 3's softer
-// truth reaches e <= 0 below 50 kPa (docs/discrepancy.md).
+// truth reaches e <= 0 below 50 kPa (docs/discrepancy.md). With an unloading
+// branch in every series (session 18: unloading_stresses of each loading
+// range, since unloading is the contact law without the rearrangement), seed
+// 5 names wall friction (gain 26.9%), and Hertz gains 24.6% (k_n 3.145e7,
+// -5.8%): the Hertz fit near the truth still misses the held-out 2-20 kPa
+// series by 0.029 RMS (four packings against four specimens), against the
+// linear baseline's 0.039 (700 simulations, 469 s beside two depositions).
 SyntheticSpec stress_range_dataset(const ParamSet& hidden, std::uint64_t seed) {
   SyntheticSpec spec;
   spec.config_toml = disc_model(0.01);
