@@ -56,7 +56,7 @@ int run_diagnose() {
   write_diagnosis_report(d, data, args.out);
   std::printf("diagnose: %s\n  baseline RMSE calibration %.4f, held-out %.4f; %d simulations, %.1f s wall clock\n",
               d.verdict.c_str(), d.baseline.rmse_cal, d.baseline.rmse_held, d.simulations, d.wall_seconds);
-  std::printf("results in %s/ (report.md, report.json, fit.png, residuals.png, sims/)\n", args.out.c_str());
+  std::printf("results in %s/ (report.md, report.json, curves.csv, fit.png, residuals.png, sims/)\n", args.out.c_str());
   return 0;
 }
 

@@ -84,9 +84,12 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
     << ", held-out " << d.baseline.rmse_held;
   if (d.baseline.n_cal_k0 + d.baseline.n_held_k0 > 0)
     o << "; of K0: calibration " << d.baseline.rmse_cal_k0 << ", held-out " << d.baseline.rmse_held_k0;
-  if (d.baseline.n_cal_unload + d.baseline.n_held_unload > 0)
-    o << "; of e on the unloading rows alone: calibration " << d.baseline.rmse_cal_unload << ", held-out "
-      << d.baseline.rmse_held_unload;
+  if (d.baseline.n_cal_unload + d.baseline.n_held_unload > 0) {
+    o << "; of e on the unloading rows alone: calibration ";
+    d.baseline.n_cal_unload ? o << d.baseline.rmse_cal_unload : o << "-";
+    o << ", held-out ";
+    d.baseline.n_held_unload ? o << d.baseline.rmse_held_unload : o << "-";
+  }
   o << " (" << d.baseline.evaluations << " evaluations).\n\n"
     << "| series | soft fraction | piston speed [m/s] | H/W | points | mean residual | RMSE | mean K0 residual | K0 RMSE "
        "| unloading points | unloading mean residual | unloading RMSE |\n"
