@@ -43,6 +43,13 @@ double measured_k0(const Observation& o) { return o.sigma_h / o.sigma_v; }
 
 std::vector<const Observation*> loading_rows(const Series& s) { return rows_of(s, Branch::load); }
 std::vector<const Observation*> unloading_rows(const Series& s) { return rows_of(s, Branch::unload); }
+std::vector<const Observation*> branch_rows(const Series& s, bool unload) {
+  return rows_of(s, unload ? Branch::unload : Branch::load);
+}
+
+const std::map<std::string, std::vector<double>>& predictions(const Evaluation& e, bool unload, bool k0) {
+  return unload ? (k0 ? e.unload_k0 : e.unload) : (k0 ? e.k0 : e.predicted);
+}
 
 std::vector<double> residuals(const Evaluation& e, const Series& s) {
   return row_residuals(e.predicted, s, loading_rows(s), measured_e);
@@ -173,11 +180,13 @@ class Evaluator {
     for (const Observation* o : rows) {
       double sum = 0, sum_k0 = 0;
       int n = 0;
+      const auto read = unload ? unload_at : curve_at;
       for (const SimCurve& c : curves) {
-        const double v = unload ? unload_at(c, c.unload.void_ratio, o->sigma_v) : curve_at(c, c.void_ratio, o->sigma_v);
+        const CurvePoints& b = unload ? c.unload : c;
+        const double v = read(c, b.void_ratio, o->sigma_v);
         if (!std::isfinite(v)) continue;
         sum += v, ++n;
-        sum_k0 += (unload ? unload_at(c, c.unload.sigma_h, o->sigma_v) : curve_at(c, c.sigma_h, o->sigma_v)) / o->sigma_v;
+        sum_k0 += read(c, b.sigma_h, o->sigma_v) / o->sigma_v;
       }
       e.push_back(n ? sum / n : std::nan(""));
       if (k0) k0->push_back(n ? sum_k0 / n : std::nan(""));

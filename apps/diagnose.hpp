@@ -92,5 +92,9 @@ std::vector<double> unload_k0_residuals(const Evaluation& e, const Series& s);
 double held_out_gain(const Fit& base, const Fit& ext);
 std::vector<const Observation*> loading_rows(const Series& s);
 std::vector<const Observation*> unloading_rows(const Series& s);
+// The rows of one branch (unload: the unloading rows), and an evaluation's
+// predictions on them, of e or (k0) of K0.
+std::vector<const Observation*> branch_rows(const Series& s, bool unload);
+const std::map<std::string, std::vector<double>>& predictions(const Evaluation& e, bool unload, bool k0);
 
 }  // namespace sg::app

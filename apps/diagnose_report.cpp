@@ -160,14 +160,11 @@ cv::Mat3b fit_figure(const Diagnosis& d, const Dataset& data, bool k0) {
   std::vector<app::Series> lines;
   double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
   const Fit* ext = named_fit(d);
-  auto predicted_of = [k0](const Fit& f, bool unload) -> const std::map<std::string, std::vector<double>>& {
-    return unload ? (k0 ? f.all.unload_k0 : f.all.unload) : (k0 ? f.all.k0 : f.all.predicted);
-  };
   int k = 0;
   for (const sg::Series& s : data.series) {
     if (k0 && !s.has_sigma_h) continue;
     for (const bool unload : {false, true}) {
-      const auto rows = unload ? unloading_rows(s) : loading_rows(s);
+      const auto rows = branch_rows(s, unload);
       if (rows.empty()) continue;
       const std::string branch = unload ? " unloading" : "";
       app::Series m{s.name + branch + " measured", {}, {}, palette(k), false};
@@ -178,7 +175,7 @@ cv::Mat3b fit_figure(const Diagnosis& d, const Dataset& data, bool k0) {
       lines.push_back(m);
       for (const Fit* f : {&d.baseline, ext}) {
         if (!f) continue;
-        const auto& predicted = predicted_of(*f, unload);
+        const auto& predicted = predictions(f->all, unload, k0);
         const auto it = predicted.find(s.name);
         if (it == predicted.end()) continue;
         app::Series p{s.name + branch + (f == &d.baseline ? " baseline" : " extended"), {}, {}, palette(k) * 0.6, f == &d.baseline};
@@ -204,7 +201,7 @@ cv::Mat3b residual_figure(const Diagnosis& d, const Dataset& data) {
   int k = 0;
   for (const sg::Series& s : data.series) {
     for (const bool unload : {false, true}) {
-      const auto rows = unload ? unloading_rows(s) : loading_rows(s);
+      const auto rows = branch_rows(s, unload);
       if (rows.empty()) continue;
       for (const Fit* f : {&d.baseline, ext}) {
         if (!f) continue;
@@ -240,13 +237,13 @@ std::string curves_csv(const Diagnosis& d, const Dataset& data) {
   auto num = [&o](double v) { std::isfinite(v) ? o << ',' << v : o << ",nan"; };
   for (const sg::Series& s : data.series)
     for (const bool unload : {false, true}) {
-      const auto rows = unload ? unloading_rows(s) : loading_rows(s);
+      const auto rows = branch_rows(s, unload);
       for (std::size_t i = 0; i < rows.size(); ++i) {
         o << s.name << ',' << (unload ? "unload" : "load");
         num(rows[i]->sigma_v), num(rows[i]->void_ratio);
-        for (const Fit* f : {&d.baseline, ext}) num(f ? at(unload ? f->all.unload : f->all.predicted, s.name, i) : std::nan(""));
+        for (const Fit* f : {&d.baseline, ext}) num(f ? at(predictions(f->all, unload, false), s.name, i) : std::nan(""));
         num(s.has_sigma_h ? rows[i]->sigma_h / rows[i]->sigma_v : std::nan(""));
-        for (const Fit* f : {&d.baseline, ext}) num(f ? at(unload ? f->all.unload_k0 : f->all.k0, s.name, i) : std::nan(""));
+        for (const Fit* f : {&d.baseline, ext}) num(f ? at(predictions(f->all, unload, true), s.name, i) : std::nan(""));
         o << '\n';
       }
     }
