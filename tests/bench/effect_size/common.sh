@@ -82,3 +82,11 @@ load_packing() {
   if [ "$rc" = 3 ]; then echo "$3: stopped by the penetration bound (exit 3); curve kept" >&2
   elif [ "$rc" != 0 ]; then echo "error: $3: softgrain oedometer exit $rc (see $3.log)" >&2; exit 1; fi
 }
+
+# Many runs at once, JOBS at a time (default 1), each its own process:
+# parallel_deposits reads NAMEs (deposit_packing), parallel_loads lines
+# "DEP_DIR CONFIG_FILE OUT" (load_packing, with the oedo.toml beside CONFIG_FILE).
+export SG
+export -f deposit_packing load_packing
+parallel_deposits() { xargs -P "${JOBS:-1}" -I{} bash -c 'deposit_packing {}'; }
+parallel_loads() { xargs -P "${JOBS:-1}" -n 3 bash -c 'cd "$(dirname "$2")" && load_packing "$1" "$(cat "$2")" "$3"' _; }

@@ -2,6 +2,12 @@
 """Tables of the effect-size scripts (standard library only).
 
 table.py k0 OUT: K0 at 10 and 100 kPa against mu_w, mean +- std over packings.
+table.py visc OUT: the change of e from 10 to 30 and to 100 kPa of elastic and Maxwell rubber
+(tau 0.01, 0.1, 1 s) at 3 and 30 cm/s, mean +- std over packings, and its difference from the
+elastic rubber's on the same packing at the same speed (rubber_viscosity.sh).
+table.py defo OUT: the change of e from 10 kPa of EFG rubber and of disc rubber at each
+contact.disk.kn, 20/40/60% rubber (deformable_rubber.sh); for each k_n, the SSE against the EFG
+mean on the 20% curve and the RMS misfit on the 40% and 60% curves (compare = "change").
 table.py hertz OUT: for each linear k_n, the SSE of the change of e against the
 Hertz truth's mean on the calibration ranges (0.5-5 and 1-10 kPa) and the RMS
 misfit on the held-out ranges (2-20 and 5-50 kPa), as diagnose compares them
@@ -33,7 +39,12 @@ def runs(out, tag):
 
 
 def pm(xs):
-    return f"{st.mean(xs):.3f} +- {st.stdev(xs):.3f}"
+    """mean +- std; runs that stopped below the stress (nan) are left out, and counted."""
+    ok = [x for x in xs if not math.isnan(x)]
+    if len(ok) < 2:
+        return f"({len(ok)} of {len(xs)} reached it)"
+    tail = "" if len(ok) == len(xs) else f" ({len(ok)} of {len(xs)})"
+    return f"{st.mean(ok):.3f} +- {st.stdev(ok):.3f}{tail}"
 
 
 def k0_table(out):
@@ -81,7 +92,67 @@ def hertz_table(out):
         print(f"| {t.split('_')[1]} | {sse:.3g} | {rms(m['hi'], ref['hi'][0]):.4f} | {rms(m['hi50'], ref['hi50'][0]):.4f} |")
 
 
+def creep_table(out):
+    """With a hold (HOLD_STRESS): e at its start minus e at its end."""
+    def creeps(tag):
+        hs = [[float(x["void_ratio"]) for x in r if x["branch"] == "hold"] for r in runs(out, tag)]
+        return [h[0] - h[-1] for h in hs if h]
+    if not creeps("0.03_e"):
+        return
+    print("| speed [m/s] | rubber | creep in the hold, e(start) - e(end) | minus elastic's, same packing |\n|---|---|---|---|")
+    for v in ("0.03", "0.3"):
+        elastic = creeps(f"{v}_e")
+        for tag in ("e", "0.01", "0.1", "1"):
+            c = creeps(f"{v}_{tag}")
+            diff = "" if tag == "e" else pm([x - y for x, y in zip(c, elastic)])
+            print(f"| {v} | {'elastic' if tag == 'e' else f'tau {tag} s'} | {c and pm(c)} | {diff} |")
+
+
+def visc_table(out):
+    def drops(tag):
+        return [[at(r, "void_ratio", 1e4) - at(r, "void_ratio", s) for s in (3e4, 1e5)] for r in runs(out, tag)]
+    print("| speed [m/s] | rubber | e(10) - e(30 kPa) | e(10) - e(100 kPa) | minus elastic's, same packing: 10-30 | 10-100 |")
+    print("|---|---|---|---|---|---|")
+    for v in ("0.03", "0.3"):
+        elastic = drops(f"{v}_e")
+        for tag in ("e", "0.01", "0.1", "1"):
+            d = drops(f"{v}_{tag}")
+            name = "elastic" if tag == "e" else f"tau {tag} s"
+            cells = [pm([x[i] for x in d]) for i in (0, 1)]
+            diff = ["" if tag == "e" else pm([x[i] - y[i] for x, y in zip(d, elastic)]) for i in (0, 1)]
+            print(f"| {v} | {name} | {cells[0]} | {cells[1]} | {diff[0]} | {diff[1]} |")
+    creep_table(out)
+    fast, slow = drops("0.3_e"), drops("0.03_e")
+    print("elastic rubber, 30 minus 3 cm/s on the same packing: 10-30 kPa %s, 10-100 kPa %s (%d packings)" %
+          (pm([x[0] - y[0] for x, y in zip(fast, slow)]), pm([x[1] - y[1] for x, y in zip(fast, slow)]), len(fast)))
+
+
+def defo_table(out):
+    grid = log_grid(1e4, 1e5)
+    fractions = ("0.2", "0.4", "0.6")
+
+    def curves(tag, f):
+        return [[at(r, "void_ratio", x) - at(r, "void_ratio", grid[0]) for x in grid] for r in runs(out, f"{tag}_{f}")]
+
+    def mean(cs):
+        return [sum(c[i] for c in cs) / len(cs) for i in range(len(grid))]
+
+    truth = {f: curves("soft", f) for f in fractions}
+    print("| rubber | " + " | ".join(f"{f}: e(100) - e(10 kPa)" for f in fractions) + " | SSE on 20% | RMS misfit 40% | 60% |")
+    print("|---|---|---|---|---|---|---|")
+    print("| EFG | " + " | ".join(pm([c[-1] for c in truth[f]]) for f in fractions) + " | | | |")
+    kns = sorted({p.split("/o_disk")[1].split("_")[0] for p in glob.glob(out + "/o_disk*/timeseries.csv")}, key=float)
+    for k in kns:
+        cs = {f: curves(f"disk{k}", f) for f in fractions}
+        m = {f: mean(cs[f]) for f in fractions}
+        ref = {f: mean(truth[f]) for f in fractions}
+        sse = sum((x - y) ** 2 for x, y in zip(m["0.2"], ref["0.2"]))
+        print(f"| disc k_n {k} | " + " | ".join(pm([c[-1] for c in cs[f]]) for f in fractions) +
+              f" | {sse:.3g} | {rms(m['0.4'], ref['0.4']):.4f} | {rms(m['0.6'], ref['0.6']):.4f} |")
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[1] not in ("k0", "hertz"):
-        sys.exit("usage: table.py k0|hertz OUT")
-    (k0_table if sys.argv[1] == "k0" else hertz_table)(sys.argv[2])
+    tables = {"k0": k0_table, "hertz": hertz_table, "visc": visc_table, "defo": defo_table}
+    if len(sys.argv) != 3 or sys.argv[1] not in tables:
+        sys.exit("usage: table.py k0|hertz|visc|defo OUT")
+    tables[sys.argv[1]](sys.argv[2])
