@@ -105,7 +105,7 @@ def creep_table(out):
         for tag in ("e", "0.01", "0.1", "1"):
             c = creeps(f"{v}_{tag}")
             diff = "" if tag == "e" else pm([x - y for x, y in zip(c, elastic)])
-            print(f"| {v} | {'elastic' if tag == 'e' else f'tau {tag} s'} | {c and pm(c)} | {diff} |")
+            print(f"| {v} | {'elastic' if tag == 'e' else f'tau {tag} s'} | {pm(c) if c else ''} | {diff} |")
 
 
 def visc_table(out):
