@@ -62,7 +62,8 @@ def log_grid(lo, hi):
     return [lo * (hi / lo) ** (i / 8) for i in range(9)]
 
 
-SERIES = {"lo": log_grid(500, 5000), "mid": log_grid(1000, 10000), "hi": log_grid(2000, 20000), "hi50": log_grid(5000, 50000)}
+SERIES = {"lo": log_grid(500, 5000), "mid": log_grid(1000, 10000), "hi": log_grid(2000, 20000), "hi50": log_grid(5000, 50000),
+          "defo": log_grid(1e4, 1e5)}
 
 
 def mean_change(rs, name):
@@ -92,63 +93,52 @@ def hertz_table(out):
         print(f"| {t.split('_')[1]} | {sse:.3g} | {rms(m['hi'], ref['hi'][0]):.4f} | {rms(m['hi50'], ref['hi50'][0]):.4f} |")
 
 
-def creep_table(out):
-    """With a hold (HOLD_STRESS): e at its start minus e at its end."""
-    def creeps(tag):
-        hs = [[float(x["void_ratio"]) for x in r if x["branch"] == "hold"] for r in runs(out, tag)]
-        return [h[0] - h[-1] for h in hs if h]
-    if not creeps("0.03_e"):
-        return
-    print("| speed [m/s] | rubber | creep in the hold, e(start) - e(end) | minus elastic's, same packing |\n|---|---|---|---|")
+RUBBERS = (("e", "elastic"), ("0.01", "tau 0.01 s"), ("0.1", "tau 0.1 s"), ("1", "tau 1 s"))
+
+
+def vs_elastic(out, values, header):
+    """One row per speed and rubber: values(tag) gives each packing's list of numbers; the
+    cells are their mean +- std, then their difference from the elastic rubber's on the same
+    packing at the same speed."""
+    n = len(header)
+    print("| speed [m/s] | rubber | " + " | ".join(header) + " |\n|---|---|" + "---|" * n)
     for v in ("0.03", "0.3"):
-        elastic = creeps(f"{v}_e")
-        for tag in ("e", "0.01", "0.1", "1"):
-            c = creeps(f"{v}_{tag}")
-            diff = "" if tag == "e" else pm([x - y for x, y in zip(c, elastic)])
-            print(f"| {v} | {'elastic' if tag == 'e' else f'tau {tag} s'} | {pm(c) if c else ''} | {diff} |")
+        elastic = values(f"{v}_e")
+        for tag, name in RUBBERS:
+            d = values(f"{v}_{tag}")
+            cells = [pm([x[i] for x in d]) if d else "" for i in range(n // 2)]
+            diff = ["" if tag == "e" else pm([x[i] - y[i] for x, y in zip(d, elastic)]) for i in range(n // 2)]
+            print(f"| {v} | {name} | " + " | ".join(cells + diff) + " |")
 
 
 def visc_table(out):
     def drops(tag):
         return [[at(r, "void_ratio", 1e4) - at(r, "void_ratio", s) for s in (3e4, 1e5)] for r in runs(out, tag)]
-    print("| speed [m/s] | rubber | e(10) - e(30 kPa) | e(10) - e(100 kPa) | minus elastic's, same packing: 10-30 | 10-100 |")
-    print("|---|---|---|---|---|---|")
-    for v in ("0.03", "0.3"):
-        elastic = drops(f"{v}_e")
-        for tag in ("e", "0.01", "0.1", "1"):
-            d = drops(f"{v}_{tag}")
-            name = "elastic" if tag == "e" else f"tau {tag} s"
-            cells = [pm([x[i] for x in d]) for i in (0, 1)]
-            diff = ["" if tag == "e" else pm([x[i] - y[i] for x, y in zip(d, elastic)]) for i in (0, 1)]
-            print(f"| {v} | {name} | {cells[0]} | {cells[1]} | {diff[0]} | {diff[1]} |")
-    creep_table(out)
+
+    def creeps(tag):  # with a hold (HOLD_STRESS): e at its start minus e at its end
+        hs = [[float(x["void_ratio"]) for x in r if x["branch"] == "hold"] for r in runs(out, tag)]
+        return [[h[0] - h[-1]] for h in hs if h]
+
+    vs_elastic(out, drops, ["e(10) - e(30 kPa)", "e(10) - e(100 kPa)", "minus elastic's, same packing: 10-30", "10-100"])
+    if creeps("0.03_e"):
+        vs_elastic(out, creeps, ["creep in the hold, e(start) - e(end)", "minus elastic's, same packing"])
     fast, slow = drops("0.3_e"), drops("0.03_e")
     print("elastic rubber, 30 minus 3 cm/s on the same packing: 10-30 kPa %s, 10-100 kPa %s (%d packings)" %
           (pm([x[0] - y[0] for x, y in zip(fast, slow)]), pm([x[1] - y[1] for x, y in zip(fast, slow)]), len(fast)))
 
 
 def defo_table(out):
-    grid = log_grid(1e4, 1e5)
     fractions = ("0.2", "0.4", "0.6")
-
-    def curves(tag, f):
-        return [[at(r, "void_ratio", x) - at(r, "void_ratio", grid[0]) for x in grid] for r in runs(out, f"{tag}_{f}")]
-
-    def mean(cs):
-        return [sum(c[i] for c in cs) / len(cs) for i in range(len(grid))]
-
-    truth = {f: curves("soft", f) for f in fractions}
+    truth = {f: mean_change(runs(out, f"soft_{f}"), "defo") for f in fractions}
     print("| rubber | " + " | ".join(f"{f}: e(100) - e(10 kPa)" for f in fractions) + " | SSE on 20% | RMS misfit 40% | 60% |")
     print("|---|---|---|---|---|---|---|")
-    print("| EFG | " + " | ".join(pm([c[-1] for c in truth[f]]) for f in fractions) + " | | | |")
+    print("| EFG | " + " | ".join(pm([c[-1] for c in truth[f][1]]) for f in fractions) + " | | | |")
     kns = sorted({p.split("/o_disk")[1].split("_")[0] for p in glob.glob(out + "/o_disk*/timeseries.csv")}, key=float)
     for k in kns:
-        cs = {f: curves(f"disk{k}", f) for f in fractions}
-        m = {f: mean(cs[f]) for f in fractions}
-        ref = {f: mean(truth[f]) for f in fractions}
-        sse = sum((x - y) ** 2 for x, y in zip(m["0.2"], ref["0.2"]))
-        print(f"| disc k_n {k} | " + " | ".join(pm([c[-1] for c in cs[f]]) for f in fractions) +
-              f" | {sse:.3g} | {rms(m['0.4'], ref['0.4']):.4f} | {rms(m['0.6'], ref['0.6']):.4f} |")
+        m = {f: mean_change(runs(out, f"disk{k}_{f}"), "defo") for f in fractions}
+        sse = sum((x - y) ** 2 for x, y in zip(m["0.2"][0], truth["0.2"][0]))
+        print(f"| disc k_n {k} | " + " | ".join(pm([c[-1] for c in m[f][1]]) for f in fractions) +
+              f" | {sse:.3g} | {rms(m['0.4'][0], truth['0.4'][0]):.4f} | {rms(m['0.6'][0], truth['0.6'][0]):.4f} |")
 
 
 if __name__ == "__main__":
