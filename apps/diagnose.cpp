@@ -41,33 +41,26 @@ double measured_k0(const Observation& o) { return o.sigma_h / o.sigma_v; }
 
 }  // namespace
 
+std::vector<const Observation*> branch_rows(const Series& s, Branch b) { return rows_of(s, b); }
 std::vector<const Observation*> loading_rows(const Series& s) { return rows_of(s, Branch::load); }
-std::vector<const Observation*> unloading_rows(const Series& s) { return rows_of(s, Branch::unload); }
-std::vector<const Observation*> branch_rows(const Series& s, bool unload) {
-  return rows_of(s, unload ? Branch::unload : Branch::load);
+
+const std::map<std::string, std::vector<double>>& predictions(const Evaluation& e, Branch b, bool k0) {
+  static const std::map<std::string, std::vector<double>> none;
+  switch (b) {
+    case Branch::load: return k0 ? e.k0 : e.predicted;
+    case Branch::unload: return k0 ? e.unload_k0 : e.unload;
+    case Branch::hold: return k0 ? none : e.hold;
+  }
+  return none;
 }
 
-const std::map<std::string, std::vector<double>>& predictions(const Evaluation& e, bool unload, bool k0) {
-  return unload ? (k0 ? e.unload_k0 : e.unload) : (k0 ? e.k0 : e.predicted);
+std::vector<double> branch_residuals(const Evaluation& e, const Series& s, Branch b, bool k0) {
+  if (k0 && (!s.has_sigma_h || b == Branch::hold)) return {};
+  return row_residuals(predictions(e, b, k0), s, rows_of(s, b), k0 ? measured_k0 : measured_e);
 }
 
-std::vector<double> residuals(const Evaluation& e, const Series& s) {
-  return row_residuals(e.predicted, s, loading_rows(s), measured_e);
-}
-
-std::vector<double> k0_residuals(const Evaluation& e, const Series& s) {
-  if (!s.has_sigma_h) return {};
-  return row_residuals(e.k0, s, loading_rows(s), measured_k0);
-}
-
-std::vector<double> unload_residuals(const Evaluation& e, const Series& s) {
-  return row_residuals(e.unload, s, unloading_rows(s), measured_e);
-}
-
-std::vector<double> unload_k0_residuals(const Evaluation& e, const Series& s) {
-  if (!s.has_sigma_h) return {};
-  return row_residuals(e.unload_k0, s, unloading_rows(s), measured_k0);
-}
+std::vector<double> residuals(const Evaluation& e, const Series& s) { return branch_residuals(e, s, Branch::load, false); }
+std::vector<double> k0_residuals(const Evaluation& e, const Series& s) { return branch_residuals(e, s, Branch::load, true); }
 
 namespace {
 
@@ -122,7 +115,36 @@ class Evaluator {
       if (codes[i] != 0 && codes[i] != 4) std::ofstream(tasks[i].log.substr(0, tasks[i].log.size() - 4) + ".failed");
   }
 
+  // keep: the simulation directories stay (the fits' final evaluations).
+  // Otherwise a parameter set evaluated before on the same series is not
+  // simulated again: with common random packings it gives the same curves
+  // (the simplex revisits a point when a step is clamped at a bound, and
+  // the extension's first vertex is the scan's best point).
   Evaluation evaluate(const ParamSet& p, const std::vector<const Series*>& series, bool keep) {
+    const std::string key = memo_key(p, series);
+    if (!keep) {
+      const auto hit = memo_.find(key);
+      if (hit != memo_.end()) return hit->second;
+    }
+    Evaluation e = simulate(p, series, keep);
+    if (!keep && e.failed == 0) memo_.emplace(key, e);
+    return e;
+  }
+
+  int simulations() const { return simulations_; }
+  bool quiet() const { return quiet_; }
+
+ private:
+  static std::string memo_key(const ParamSet& p, const std::vector<const Series*>& series) {
+    std::string k = p.rubber;
+    char buf[64];
+    for (const auto& [name, v] : p.numbers) std::snprintf(buf, sizeof buf, "=%.17g;", v), k += name + buf;
+    for (const auto& [name, v] : p.strings) k += name + "=" + v + ";";
+    for (const Series* s : series) k += "|" + s->name;
+    return k;
+  }
+
+  Evaluation simulate(const ParamSet& p, const std::vector<const Series*>& series, bool keep) {
     const std::string rubber = p.rubber.empty() ? model_.spec.rubber : p.rubber;
     deposit_packings(series, rubber);
     const std::string dir = dir_ + "/sims/" + std::to_string(++count_);
@@ -155,23 +177,27 @@ class Evaluator {
       }
       std::vector<double>& pr = e.predicted[s->name];
       mean_over_packings(curves, loading_rows(*s), false, pr, s->has_sigma_h ? &e.k0[s->name] : nullptr);
-      const auto unloading = unloading_rows(*s);
+      const auto unloading = branch_rows(*s, Branch::unload);
       if (!unloading.empty())
         mean_over_packings(curves, unloading, true, e.unload[s->name], s->has_sigma_h ? &e.unload_k0[s->name] : nullptr);
+      const auto holding = branch_rows(*s, Branch::hold);
+      if (!holding.empty()) mean_hold(curves, holding, e.hold[s->name]);
       if (model_.anchored) {  // the simulated curve through the first measured point
         const double shift = s->rows.front().void_ratio - pr[0];
         for (double& v : pr) v += shift;
         for (double& v : e.unload[s->name]) v += shift;
+        // The creep through the hold's first row: e(t) - e(t_first) is compared.
+        if (!holding.empty()) {
+          std::vector<double>& h = e.hold[s->name];
+          const double at_first = holding.front()->void_ratio - h.front();
+          for (double& v : h) v += at_first;
+        }
       }
     }
     if (!keep && e.failed == 0) fs::remove_all(dir);  // failed ones stay for their logs
     return e;
   }
 
-  int simulations() const { return simulations_; }
-  bool quiet() const { return quiet_; }
-
- private:
   // e (and K0 into k0, if given) at each row, the mean over the packings
   // whose curve reaches the row's stress (NaN where none does); unload:
   // read on the unloading branch.
@@ -193,19 +219,35 @@ class Evaluator {
     }
   }
 
+  // e at each hold row's time, the mean over the packings whose hold lasts
+  // that long (NaN where none does).
+  static void mean_hold(const std::vector<SimCurve>& curves, const std::vector<const Observation*>& rows, std::vector<double>& e) {
+    for (const Observation* o : rows) {
+      double sum = 0;
+      int n = 0;
+      for (const SimCurve& c : curves) {
+        const double v = hold_at(c, c.hold.void_ratio, o->time);
+        if (std::isfinite(v)) sum += v, ++n;
+      }
+      e.push_back(n ? sum / n : std::nan(""));
+    }
+  }
+
   const Dataset& data_;
   const DiagnoseModel& model_;
   std::string dir_;
   bool quiet_;
   int jobs_, count_ = 0, simulations_ = 0;
+  std::map<std::string, Evaluation> memo_;
 };
 
 // Sums of squared residuals of e and of K0 (a level, never anchored), over
-// the loading and unloading rows; sse_unload, n_unload: the unloading rows'
-// share of sse, n.
+// the loading, unloading and hold rows; sse_unload, n_unload (sse_hold,
+// n_hold): the unloading (hold) rows' share of sse, n. Anchored, the first
+// loading row and the first hold row are the anchors, not residuals.
 struct Misfit {
-  double sse = 0, sse_k0 = 0, sse_unload = 0;
-  int n = 0, n_k0 = 0, n_unload = 0;
+  double sse = 0, sse_k0 = 0, sse_unload = 0, sse_hold = 0;
+  int n = 0, n_k0 = 0, n_unload = 0, n_hold = 0;
 };
 
 Misfit misfit(const Evaluation& e, const std::vector<const Series*>& series) {
@@ -220,10 +262,11 @@ Misfit misfit(const Evaluation& e, const std::vector<const Series*>& series) {
   for (const Series* sr : series) {
     add(residuals(e, *sr), e.anchored ? 1 : 0, m.sse, m.n);
     add(k0_residuals(e, *sr), 0, m.sse_k0, m.n_k0);
-    add(unload_residuals(e, *sr), 0, m.sse_unload, m.n_unload);
-    add(unload_k0_residuals(e, *sr), 0, m.sse_k0, m.n_k0);
+    add(branch_residuals(e, *sr, Branch::unload, false), 0, m.sse_unload, m.n_unload);
+    add(branch_residuals(e, *sr, Branch::unload, true), 0, m.sse_k0, m.n_k0);
+    add(branch_residuals(e, *sr, Branch::hold, false), e.anchored ? 1 : 0, m.sse_hold, m.n_hold);
   }
-  m.sse += m.sse_unload, m.n += m.n_unload;
+  m.sse += m.sse_unload + m.sse_hold, m.n += m.n_unload + m.n_hold;
   return m;
 }
 
@@ -350,6 +393,8 @@ Fit calibrate(Evaluator& ev, const std::string& label, const std::vector<FreePar
   fit.rmse_held_k0 = root(h.sse_k0, h.n_k0), fit.n_held_k0 = h.n_k0;
   fit.rmse_cal_unload = root(c.sse_unload, c.n_unload), fit.n_cal_unload = c.n_unload;
   fit.rmse_held_unload = root(h.sse_unload, h.n_unload), fit.n_held_unload = h.n_unload;
+  fit.rmse_cal_hold = root(c.sse_hold, c.n_hold), fit.n_cal_hold = c.n_hold;
+  fit.rmse_held_hold = root(h.sse_hold, h.n_hold), fit.n_held_hold = h.n_hold;
   // n log(SSE / n) per observable (the likelihood above) + k log(n).
   const double n = std::max(c.n + c.n_k0, 1);
   fit.bic = neg2_log_likelihood(c) - (c.n ? c.n * std::log(c.n) : 0.0) - (c.n_k0 ? c.n_k0 * std::log(c.n_k0) : 0.0) +
@@ -387,6 +432,13 @@ double k0_signature_value(Signature sig, const Series& s, double log_sigma) {
     case Signature::rate: return 0;
   }
   return 0;
+}
+
+// In the residual of e on a hold row, t [s] after the hold's first row: of
+// the candidates only a viscous rubber creeps, by more the more rubber
+// there is (an elastic model holds its void ratio at a constant stress).
+double hold_signature_value(Signature sig, const Series& s, double t) {
+  return sig == Signature::rate ? s.protocol.soft_fraction * t : 0;
 }
 
 // Least-squares sums of a regression r = a x through the origin.
@@ -436,6 +488,10 @@ double signature_score(const Mechanism& m, const Fit& base, const std::vector<co
     for (std::size_t i = 0; i < rows.size(); ++i) on_e.add(x[i], r[i]);
     const std::vector<double> rk = k0_residuals(base.all, *s);
     for (std::size_t i = 0; i < rk.size(); ++i) on_k0.add(k0_signature_value(m.signature, *s, std::log10(rows[i]->sigma_v)), rk[i]);
+    const auto hold = branch_rows(*s, Branch::hold);
+    const std::vector<double> rh = branch_residuals(base.all, *s, Branch::hold, false);
+    for (std::size_t i = base.all.anchored ? 1 : 0; i < rh.size(); ++i)
+      on_e.add(hold_signature_value(m.signature, *s, hold[i]->time - hold.front()->time), rh[i]);
   }
   if (m.needs_rubber && !rubber) note = "the dataset has no rubber grains";
   else if (on_e.sxx <= 1e-300 && on_k0.sxx <= 1e-300) note = "the dataset does not vary what this mechanism depends on";
@@ -477,18 +533,25 @@ std::vector<const Series*> pick(const Dataset& d, const std::vector<std::string>
   return s;
 }
 
-// The simulator's oedometer runs one unload-reload cycle (series_oedometer):
-// a series may end with one unloading branch that starts below its largest
-// loading stress; a reload after it is not simulated.
+// The simulator's oedometer runs one unload-reload cycle and one hold
+// (series_oedometer): a series may end with one unloading branch that
+// starts below its largest loading stress (a reload after it is not
+// simulated), and hold at one stress once, on the loading branch.
 void check_branches(const Series& s) {
   double peak = 0;
-  bool unloading = false;
-  for (const Observation& o : s.rows) {
+  bool unloading = false, held = false;
+  for (std::size_t i = 0; i < s.rows.size(); ++i) {
+    const Observation& o = s.rows[i];
     if (o.branch == Branch::load) {
       if (unloading)
         throw InputError(s.file, o.line, "branch",
                          "a reload after unloading is not simulated: a series may end with one unloading branch");
       peak = std::max(peak, o.sigma_v);
+    } else if (o.branch == Branch::hold) {
+      const bool starts = s.rows[i - 1].branch != Branch::hold;  // a series starts with loading (read_dataset)
+      if (starts && (held || unloading))
+        throw InputError(s.file, o.line, "branch", "one hold on the loading branch is simulated: a second hold, or one after unloading, is not");
+      held = true;
     } else if (!unloading) {
       unloading = true;
       if (!(o.sigma_v < peak))
@@ -496,7 +559,6 @@ void check_branches(const Series& s) {
     }
   }
 }
-
 }  // namespace
 
 double held_out_gain(const Fit& base, const Fit& ext) {

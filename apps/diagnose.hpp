@@ -23,6 +23,7 @@ struct Evaluation {
   std::map<std::string, std::vector<double>> k0;        // per series with sigma_h, per loading row; NaN: not reached
   std::map<std::string, std::vector<double>> unload;    // per series with an unloading branch, per unloading row
   std::map<std::string, std::vector<double>> unload_k0; // the same, of K0, where the series has sigma_h
+  std::map<std::string, std::vector<double>> hold;      // per series with hold rows, e per hold row (K0 is not compared there)
   std::map<std::string, SimCurve> curve;                // per series, the first packing's curve (plots)
   int failed = 0;                                       // simulations that stopped with an error
   bool anchored = false;                                // curves shifted through the first measured point (row 0 is not a residual)
@@ -42,6 +43,9 @@ struct Fit {
   // Of e on the unloading rows alone (they are also in the sums above).
   double rmse_cal_unload = 0, rmse_held_unload = 0;
   int n_cal_unload = 0, n_held_unload = 0;
+  // Of e on the hold (creep) rows alone (also in the sums above).
+  double rmse_cal_hold = 0, rmse_held_hold = 0;
+  int n_cal_hold = 0, n_held_hold = 0;
 };
 
 struct CandidateScore {
@@ -76,25 +80,25 @@ Diagnosis run_diagnosis(const Dataset& data, const DiagnoseModel& model, const s
 // fit_k0.png where the data have sigma_h) in out_dir.
 void write_diagnosis_report(const Diagnosis& d, const Dataset& data, const std::string& out_dir);
 
-// Residuals (model - measured) of loading rows of one series; NaN where the
-// model did not reach the stress.
+// Residuals (model - measured) of one branch's rows of a series, of e or
+// (k0) of K0 = sigma_h / sigma_v; NaN where the model did not reach the
+// row. Of K0: empty where the series has no sigma_h, and on hold rows.
+std::vector<double> branch_residuals(const Evaluation& e, const Series& s, Branch b, bool k0);
+// Those of the loading rows.
 std::vector<double> residuals(const Evaluation& e, const Series& s);
-// Of K0 = sigma_h / sigma_v; empty where the series has no sigma_h.
 std::vector<double> k0_residuals(const Evaluation& e, const Series& s);
-// The same two on the unloading rows (empty where the series has none).
-std::vector<double> unload_residuals(const Evaluation& e, const Series& s);
-std::vector<double> unload_k0_residuals(const Evaluation& e, const Series& s);
 
 // The held-out error of an extension against its baseline: the RMS of the
 // held-out residuals of e and K0, each in units of its noise scale, the
 // smaller of the two fits' calibration RMSEs of that observable. With e
 // alone it is the ratio of the held-out RMSEs of e.
 double held_out_gain(const Fit& base, const Fit& ext);
+// The rows of one branch, and an evaluation's predictions on them, of e or
+// (k0) of K0 (none on hold rows: an empty map).
+std::vector<const Observation*> branch_rows(const Series& s, Branch b);
 std::vector<const Observation*> loading_rows(const Series& s);
-std::vector<const Observation*> unloading_rows(const Series& s);
-// The rows of one branch (unload: the unloading rows), and an evaluation's
-// predictions on them, of e or (k0) of K0.
-std::vector<const Observation*> branch_rows(const Series& s, bool unload);
-const std::map<std::string, std::vector<double>>& predictions(const Evaluation& e, bool unload, bool k0);
+const std::map<std::string, std::vector<double>>& predictions(const Evaluation& e, Branch b, bool k0);
+// The branches a report lists, in order.
+constexpr Branch kBranches[] = {Branch::load, Branch::unload, Branch::hold};
 
 }  // namespace sg::app

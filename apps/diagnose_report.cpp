@@ -43,6 +43,11 @@ Json fit_json(const Fit& f) {
         .num("rmse_unloading_held_out", f.rmse_held_unload)
         .integer("points_unloading_calibration", f.n_cal_unload)
         .integer("points_unloading_held_out", f.n_held_unload);
+  if (f.n_cal_hold + f.n_held_hold > 0)
+    j.num("rmse_hold_calibration", f.rmse_cal_hold)
+        .num("rmse_hold_held_out", f.rmse_held_hold)
+        .integer("points_hold_calibration", f.n_cal_hold)
+        .integer("points_hold_held_out", f.n_held_hold);
   j.num("bic", f.bic)
       .integer("evaluations", f.evaluations)
       .integer("failed_simulations_at_optimum", f.all.failed);
@@ -61,6 +66,10 @@ std::string params_text(const Fit& f) {
 
 bool has_k0(const Dataset& data) {
   return std::any_of(data.series.begin(), data.series.end(), [](const sg::Series& s) { return s.has_sigma_h; });
+}
+
+bool has_hold(const Dataset& data) {
+  return std::any_of(data.series.begin(), data.series.end(), [](const sg::Series& s) { return s.has_hold; });
 }
 
 const Fit* named_fit(const Diagnosis& d) {
@@ -90,10 +99,16 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
     o << ", held-out ";
     d.baseline.n_held_unload ? o << d.baseline.rmse_held_unload : o << "-";
   }
+  if (d.baseline.n_cal_hold + d.baseline.n_held_hold > 0) {
+    o << "; of e on the hold (creep) rows alone: calibration ";
+    d.baseline.n_cal_hold ? o << d.baseline.rmse_cal_hold : o << "-";
+    o << ", held-out ";
+    d.baseline.n_held_hold ? o << d.baseline.rmse_held_hold : o << "-";
+  }
   o << " (" << d.baseline.evaluations << " evaluations).\n\n"
     << "| series | soft fraction | piston speed [m/s] | H/W | points | mean residual | RMSE | mean K0 residual | K0 RMSE "
-       "| unloading points | unloading mean residual | unloading RMSE |\n"
-       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "| unloading points | unloading mean residual | unloading RMSE | hold points | hold mean residual | hold RMSE |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   auto stats = [](const std::vector<double>& r, std::ostringstream& out) {
     double m = 0, q = 0;
     int n = 0;
@@ -108,14 +123,18 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
       << s.protocol.height / s.protocol.width << " | " << r.size() << " | ";
     stats(r, o);
     stats(k0_residuals(d.baseline.all, s), o);
-    const std::vector<double> u = unload_residuals(d.baseline.all, s);
-    o << u.size() << " | ";
-    stats(u, o);
+    for (const Branch b : {Branch::unload, Branch::hold}) {
+      const std::vector<double> u = branch_residuals(d.baseline.all, s, b, false);
+      o << u.size() << " | ";
+      stats(u, o);
+    }
     o << "\n";
   }
   o << "\nResiduals are model minus measured void ratio (and K0 = sigma_h / sigma_v where a series has sigma_h) at the "
        "measured stresses, on the loading rows and, where a series has them, on the unloading rows (the simulated "
-       "unloading branch of one unload-reload cycle); the signature shares use the loading rows.\n\n"
+       "unloading branch of one unload-reload cycle) and on the hold rows (e at the measured time of the simulated "
+       "hold; with compare = \"change\" the creep since the hold's first row); the signature shares use the loading and "
+       "hold rows.\n\n"
     << "## Candidate causes, ranked by residual signature\n\n"
     << "| mechanism | signature share | tested | held-out RMSE of e | gain | dBIC | parameters |\n|---|---|---|---|---|---|---|\n";
   for (const CandidateScore& c : d.candidates) {
@@ -133,6 +152,8 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
     << "## Figures\n\n![fit](fit.png)\n\n![residuals](residuals.png)\n";
   if (has_k0(data))
     o << "\n![K0](fit_k0.png)\n";
+  if (has_hold(data))
+    o << "\n![creep](creep.png)\n";
   return o.str();
 }
 
@@ -153,61 +174,80 @@ Json report_json(const Diagnosis& d) {
   return j;
 }
 
-// One observable against log10(sigma_v / kPa): measured (solid), baseline
-// (dashed), extended (solid, lighter); unloading rows as their own lines
-// ("unloading" in the legend). k0: K0 on the series with sigma_h, else e.
-cv::Mat3b fit_figure(const Diagnosis& d, const Dataset& data, bool k0) {
+// The abscissa of a figure: log10(sigma_v / kPa), or on hold rows the
+// time since the hold's first row [s].
+double abscissa(const Observation& o, const std::vector<const Observation*>& rows) {
+  return o.branch == Branch::hold ? o.time - rows.front()->time : std::log10(o.sigma_v / 1e3);
+}
+
+// The branches a figure shows: creep, the hold rows against time; else
+// loading and unloading against stress.
+std::vector<Branch> figure_branches(bool creep) {
+  return creep ? std::vector<Branch>{Branch::hold} : std::vector<Branch>{Branch::load, Branch::unload};
+}
+
+std::string branch_label(Branch b) { return b == Branch::load ? "" : std::string(" ") + branch_name(b); }
+
+// One observable: measured (solid), baseline (dashed), extended (solid,
+// lighter); unloading rows as their own lines ("unload" in the legend).
+// k0: K0 on the series with sigma_h, else e; creep: e on the hold rows
+// against time, as the change since the first hold row.
+cv::Mat3b fit_figure(const Diagnosis& d, const Dataset& data, bool k0, bool creep) {
   std::vector<app::Series> lines;
   double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
   const Fit* ext = named_fit(d);
   int k = 0;
   for (const sg::Series& s : data.series) {
-    if (k0 && !s.has_sigma_h) continue;
-    for (const bool unload : {false, true}) {
-      const auto rows = branch_rows(s, unload);
+    if ((k0 && !s.has_sigma_h) || (creep && !s.has_hold)) continue;
+    for (const Branch b : figure_branches(creep)) {
+      const auto rows = branch_rows(s, b);
       if (rows.empty()) continue;
-      const std::string branch = unload ? " unloading" : "";
-      app::Series m{s.name + branch + " measured", {}, {}, palette(k), false};
+      app::Series m{s.name + branch_label(b) + " measured", {}, {}, palette(k), false};
+      // creep: the change since the hold's first row, so holds at different levels share one axis
+      const double base = creep ? rows.front()->void_ratio : 0;
       for (const Observation* o : rows) {
-        m.x.push_back(std::log10(o->sigma_v / 1e3)), m.y.push_back(k0 ? o->sigma_h / o->sigma_v : o->void_ratio);
+        m.x.push_back(abscissa(*o, rows)), m.y.push_back(k0 ? o->sigma_h / o->sigma_v : o->void_ratio - base);
         x0 = std::min(x0, m.x.back()), x1 = std::max(x1, m.x.back()), y0 = std::min(y0, m.y.back()), y1 = std::max(y1, m.y.back());
       }
       lines.push_back(m);
       for (const Fit* f : {&d.baseline, ext}) {
         if (!f) continue;
-        const auto& predicted = predictions(f->all, unload, k0);
+        const auto& predicted = predictions(f->all, b, k0);
         const auto it = predicted.find(s.name);
         if (it == predicted.end()) continue;
-        app::Series p{s.name + branch + (f == &d.baseline ? " baseline" : " extended"), {}, {}, palette(k) * 0.6, f == &d.baseline};
+        app::Series p{s.name + branch_label(b) + (f == &d.baseline ? " baseline" : " extended"), {}, {}, palette(k) * 0.6, f == &d.baseline};
+        const double from = creep && !it->second.empty() ? it->second.front() : 0;
         for (std::size_t i = 0; i < it->second.size(); ++i)
-          if (std::isfinite(it->second[i])) p.x.push_back(m.x[i]), p.y.push_back(it->second[i]), y0 = std::min(y0, p.y.back()), y1 = std::max(y1, p.y.back());
+          if (std::isfinite(it->second[i]))
+            p.x.push_back(m.x[i]), p.y.push_back(it->second[i] - from), y0 = std::min(y0, p.y.back()), y1 = std::max(y1, p.y.back());
         lines.push_back(p);
       }
     }
     ++k;
   }
   const double pad = 0.05 * (y1 - y0 + 1e-6);
-  const std::string what = k0 ? "K0 = sigma_h / sigma_v" : "void ratio";
-  Axes a{what + ": measured, baseline (dashed)" + std::string(ext ? ", extended" : ""), "log10 sigma_v [kPa]",
-         k0 ? "K0" : "e", x0, x1, y0 - pad, y1 + pad};
+  const std::string what = creep ? "creep: e - e(first hold row)" : k0 ? "K0 = sigma_h / sigma_v" : "void ratio";
+  Axes a{what + ": measured, baseline (dashed)" + std::string(ext ? ", extended" : ""),
+         creep ? "time since the hold's first row [s]" : "log10 sigma_v [kPa]", k0 ? "K0" : creep ? "de" : "e", x0, x1, y0 - pad, y1 + pad};
   return line_plot(a, lines, {900, 640});
 }
 
-// Residuals (model - measured) against log10 sigma_v, per series.
+// Residuals (model - measured) against log10 sigma_v, per series (hold
+// rows: at their stress).
 cv::Mat3b residual_figure(const Diagnosis& d, const Dataset& data) {
   std::vector<app::Series> lines;
   double x0 = 1e9, x1 = -1e9, y = 1e-4;
   const Fit* ext = named_fit(d);
   int k = 0;
   for (const sg::Series& s : data.series) {
-    for (const bool unload : {false, true}) {
-      const auto rows = branch_rows(s, unload);
+    for (const Branch b : figure_branches(false)) {
+      const auto rows = branch_rows(s, b);
       if (rows.empty()) continue;
       for (const Fit* f : {&d.baseline, ext}) {
         if (!f) continue;
-        const std::vector<double> r = unload ? unload_residuals(f->all, s) : residuals(f->all, s);
-        app::Series p{s.name + (unload ? " unloading" : "") + (f == &d.baseline ? " baseline" : " extended"), {}, {},
-                      palette(k), f == &d.baseline};
+        const std::vector<double> r = branch_residuals(f->all, s, b, false);
+        app::Series p{s.name + branch_label(b) + (f == &d.baseline ? " baseline" : " extended"), {}, {}, palette(k),
+                      f == &d.baseline};
         for (std::size_t i = 0; i < r.size(); ++i)
           if (std::isfinite(r[i])) {
             p.x.push_back(std::log10(rows[i]->sigma_v / 1e3)), p.y.push_back(r[i]);
@@ -224,26 +264,28 @@ cv::Mat3b residual_figure(const Diagnosis& d, const Dataset& data) {
 }
 
 // curves.csv: every measured row beside the baseline's and the named
-// extension's prediction (nan: none, or not reached), to plot in Python.
+// extension's prediction (nan: none, or not reached), to plot in Python;
+// time_s: of hold rows, since the hold began (nan on the others).
 std::string curves_csv(const Diagnosis& d, const Dataset& data) {
   const Fit* ext = named_fit(d);
   std::ostringstream o;
   o.precision(8);
-  o << "series,branch,sigma_v_Pa,measured_e,baseline_e,extended_e,measured_k0,baseline_k0,extended_k0\n";
+  o << "series,branch,sigma_v_Pa,measured_e,baseline_e,extended_e,measured_k0,baseline_k0,extended_k0,time_s\n";
   auto at = [](const std::map<std::string, std::vector<double>>& m, const std::string& s, std::size_t i) {
     const auto it = m.find(s);
     return it != m.end() && i < it->second.size() ? it->second[i] : std::nan("");
   };
   auto num = [&o](double v) { std::isfinite(v) ? o << ',' << v : o << ",nan"; };
   for (const sg::Series& s : data.series)
-    for (const bool unload : {false, true}) {
-      const auto rows = branch_rows(s, unload);
+    for (const Branch b : kBranches) {
+      const auto rows = branch_rows(s, b);
       for (std::size_t i = 0; i < rows.size(); ++i) {
-        o << s.name << ',' << (unload ? "unload" : "load");
+        o << s.name << ',' << branch_name(b);
         num(rows[i]->sigma_v), num(rows[i]->void_ratio);
-        for (const Fit* f : {&d.baseline, ext}) num(f ? at(predictions(f->all, unload, false), s.name, i) : std::nan(""));
-        num(s.has_sigma_h ? rows[i]->sigma_h / rows[i]->sigma_v : std::nan(""));
-        for (const Fit* f : {&d.baseline, ext}) num(f ? at(predictions(f->all, unload, true), s.name, i) : std::nan(""));
+        for (const Fit* f : {&d.baseline, ext}) num(f ? at(predictions(f->all, b, false), s.name, i) : std::nan(""));
+        num(s.has_sigma_h && b != Branch::hold ? rows[i]->sigma_h / rows[i]->sigma_v : std::nan(""));
+        for (const Fit* f : {&d.baseline, ext}) num(f ? at(predictions(f->all, b, true), s.name, i) : std::nan(""));
+        num(b == Branch::hold ? rows[i]->time : std::nan(""));
         o << '\n';
       }
     }
@@ -256,9 +298,11 @@ void write_diagnosis_report(const Diagnosis& d, const Dataset& data, const std::
   write_file_atomic(out + "/report.md", markdown(d, data));
   write_file_atomic(out + "/report.json", report_json(d).dump(2) + "\n");
   write_file_atomic(out + "/curves.csv", curves_csv(d, data));
-  write_png(fit_figure(d, data, false), out + "/fit.png", true);
+  write_png(fit_figure(d, data, false, false), out + "/fit.png", true);
   if (has_k0(data))
-    write_png(fit_figure(d, data, true), out + "/fit_k0.png", true);
+    write_png(fit_figure(d, data, true, false), out + "/fit_k0.png", true);
+  if (has_hold(data))
+    write_png(fit_figure(d, data, false, true), out + "/creep.png", true);
   write_png(residual_figure(d, data), out + "/residuals.png", true);
 }
 

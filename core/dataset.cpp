@@ -2,6 +2,7 @@
 
 #include "core/config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -34,6 +35,14 @@ double stress_unit(const std::string& u) {
   return 0;
 }
 
+// Factor from a stated time unit to s; 0 for an unknown unit.
+double time_unit(const std::string& u) {
+  if (u == "s") return 1;
+  if (u == "min") return 60;
+  if (u == "h") return 3600;
+  return 0;
+}
+
 struct ColumnSpec {
   std::string name, unit;
   double factor = 1;
@@ -52,8 +61,11 @@ std::vector<ColumnSpec> read_columns(ConfigTable& t) {
       if (s.unit != "-") c.fail(k, "unknown unit \"" + s.unit + "\" (a void ratio is \"-\")");
     } else if (k == "branch") {
       if (s.unit != "-") c.fail(k, "unknown unit \"" + s.unit + "\" (branch is text: \"-\")");
+    } else if (k == "time") {
+      s.factor = time_unit(s.unit);
+      if (s.factor == 0) c.fail(k, "unknown unit \"" + s.unit + "\" (s, min or h)");
     } else {
-      c.fail(k, "unknown column (sigma_v, void_ratio, sigma_h, branch)");
+      c.fail(k, "unknown column (sigma_v, void_ratio, sigma_h, branch, time)");
     }
     cols.push_back(s);
   }
@@ -137,6 +149,48 @@ std::string read_csv_text(const std::string& file) {
   return text;
 }
 
+Branch parse_branch(const std::string& file, long line, const std::string& cell) {
+  if (cell == "load") return Branch::load;
+  if (cell == "unload") return Branch::unload;
+  if (cell == "hold") return Branch::hold;
+  throw InputError(file, line, "branch", "\"" + cell + "\": must be load, unload or hold");
+}
+
+// [s] of a hold row: its time since the hold began, >= 0.
+double hold_time(const std::string& file, long line, const std::vector<ColumnSpec>& cols, const std::string& cell) {
+  const auto c = std::find_if(cols.begin(), cols.end(), [](const ColumnSpec& k) { return k.name == "time"; });
+  if (c == cols.end()) throw InputError(file, line, "time", "a hold row needs the time since the hold began (state the column's unit)");
+  const double t = parse_value(file, line, "time", cell) * c->factor;
+  if (t < 0) throw InputError(file, line, "time", "must be >= 0 (time since the hold began)");
+  return t;
+}
+
+// Along a branch: sigma_v increases while loading (past a hold's stress
+// too) and decreases while unloading; a hold keeps the stress of its first
+// row (within 2%, a creep test's servo) with time increasing, and follows
+// loading to that stress.
+void check_order(const Series& s, const Observation& o) {
+  if (s.rows.empty()) {
+    if (o.branch != Branch::load) throw InputError(s.file, o.line, "branch", "a series starts with loading");
+    return;
+  }
+  const Observation& prev = s.rows.back();
+  if (o.branch == Branch::load && (prev.branch == Branch::load || prev.branch == Branch::hold) && !(o.sigma_v > prev.sigma_v))
+    throw InputError(s.file, o.line, "sigma_v", "not increasing along the loading branch");
+  if (o.branch == Branch::unload && prev.branch == Branch::unload && !(o.sigma_v < prev.sigma_v))
+    throw InputError(s.file, o.line, "sigma_v", "not decreasing along the unloading branch");
+  if (o.branch != Branch::hold) return;
+  if (prev.branch == Branch::hold) {
+    std::size_t first = s.rows.size() - 1;
+    while (first > 0 && s.rows[first - 1].branch == Branch::hold) --first;
+    if (std::abs(o.sigma_v / s.rows[first].sigma_v - 1) > 0.02)
+      throw InputError(s.file, o.line, "sigma_v", "a hold keeps its stress: more than 2% from the hold's first row");
+    if (!(o.time > prev.time)) throw InputError(s.file, o.line, "time", "not increasing along the hold");
+  } else if (prev.branch != Branch::load || o.sigma_v < 0.98 * prev.sigma_v) {
+    throw InputError(s.file, o.line, "branch", "a hold follows loading to its stress (the previous row)");
+  }
+}
+
 // Rows of one CSV: a header naming the columns, then one observation per line.
 void read_rows(Series& s, const std::vector<ColumnSpec>& cols) {
   std::istringstream in(read_csv_text(s.file));
@@ -160,11 +214,15 @@ void read_rows(Series& s, const std::vector<ColumnSpec>& cols) {
     Observation o;
     o.line = line;
     o.sigma_h = std::nan("");
+    std::string time_cell;
     for (const ColumnSpec& c : cols) {
       const std::string& cell = cells[at[c.name]];
       if (c.name == "branch") {
-        if (cell != "load" && cell != "unload") throw InputError(s.file, line, c.name, "\"" + cell + "\": must be load or unload");
-        o.branch = cell == "load" ? Branch::load : Branch::unload;
+        o.branch = parse_branch(s.file, line, cell);
+        continue;
+      }
+      if (c.name == "time") {  // read below: only hold rows need one
+        time_cell = cell;
         continue;
       }
       const double v = parse_value(s.file, line, c.name, cell) * c.factor;
@@ -174,14 +232,8 @@ void read_rows(Series& s, const std::vector<ColumnSpec>& cols) {
     }
     if (o.sigma_v <= 0) throw InputError(s.file, line, "sigma_v", "must be > 0 (a compression test)");
     if (o.void_ratio <= 0) throw InputError(s.file, line, "void_ratio", "must be > 0");
-    if (!s.rows.empty() && s.rows.back().branch == o.branch) {  // monotone along a branch
-      const double prev = s.rows.back().sigma_v;
-      if (o.branch == Branch::load && !(o.sigma_v > prev))
-        throw InputError(s.file, line, "sigma_v", "not increasing along the loading branch");
-      if (o.branch == Branch::unload && !(o.sigma_v < prev))
-        throw InputError(s.file, line, "sigma_v", "not decreasing along the unloading branch");
-    }
-    if (s.rows.empty() && o.branch != Branch::load) throw InputError(s.file, line, "branch", "a series starts with loading");
+    if (o.branch == Branch::hold) o.time = hold_time(s.file, line, cols, time_cell);
+    check_order(s, o);
     s.rows.push_back(o);
   }
   if (s.rows.size() < 3) throw InputError(s.file, line, "rows", "fewer than 3 observations");
@@ -222,10 +274,20 @@ Dataset read_dataset(const std::string& manifest) {
     for (const ColumnSpec& c : cols) s.has_sigma_h = s.has_sigma_h || c.name == "sigma_h";
     t.finish();
     read_rows(s, cols);
+    for (const Observation& o : s.rows) s.has_hold = s.has_hold || o.branch == Branch::hold;
     d.series.push_back(std::move(s));
   }
   root.finish();
   return d;
+}
+
+const char* branch_name(Branch b) {
+  switch (b) {
+    case Branch::load: return "load";
+    case Branch::unload: return "unload";
+    case Branch::hold: return "hold";
+  }
+  return "load";
 }
 
 std::string manifest_series_toml(const Series& s, const std::string& csv_name) {
@@ -237,18 +299,21 @@ std::string manifest_series_toml(const Series& s, const std::string& csv_name) {
     << "  # m/s\nwidth = " << p.width << "  # m\nheight = " << p.height << "  # m\ndiameter = " << p.diameter
     << "  # m\nsoft_diameter = " << p.soft_diameter << "  # m\ndiameter_spread = " << p.diameter_spread
     << "\ninitial_state = \"" << p.initial_state << "\"\ncolumns = { sigma_v = \"kPa\", void_ratio = \"-\""
-    << (s.has_sigma_h ? ", sigma_h = \"kPa\"" : "") << ", branch = \"-\" }\n\n";
+    << (s.has_sigma_h ? ", sigma_h = \"kPa\"" : "") << ", branch = \"-\"" << (s.has_hold ? ", time = \"s\"" : "") << " }\n\n";
   return o.str();
 }
 
 std::string series_csv(const Series& s) {
   std::ostringstream o;
   o.precision(8);
-  o << "sigma_v,void_ratio" << (s.has_sigma_h ? ",sigma_h" : "") << ",branch\n";
+  o << "sigma_v,void_ratio" << (s.has_sigma_h ? ",sigma_h" : "") << ",branch" << (s.has_hold ? ",time" : "") << "\n";
   for (const Observation& r : s.rows) {
     o << r.sigma_v / 1e3 << ',' << r.void_ratio;
     if (s.has_sigma_h) o << ',' << r.sigma_h / 1e3;
-    o << ',' << (r.branch == Branch::load ? "load" : "unload") << '\n';
+    o << ',' << branch_name(r.branch);
+    if (s.has_hold) o << ',';
+    if (s.has_hold && r.branch == Branch::hold) o << r.time;  // [s]; empty on the other rows
+    o << '\n';
   }
   return o.str();
 }

@@ -22,7 +22,9 @@ struct SeriesProtocol {
   std::string initial_state = "deposited";  // gravity-deposited in the box, then loaded
 };
 
-enum class Branch { load, unload };
+// hold: a creep stage, the vertical stress held constant (the rows' time
+// column says when, from the start of the hold).
+enum class Branch { load, unload, hold };
 
 struct Observation {
   double sigma_v = 0;     // [Pa] vertical stress
@@ -30,6 +32,7 @@ struct Observation {
   double sigma_h = 0;     // [Pa] lateral stress; NaN when the series has none
   Branch branch = Branch::load;
   long line = 0;          // line in the CSV
+  double time = 0;        // [s] since the hold began (hold rows; 0 on the others)
 };
 
 struct Series {
@@ -38,6 +41,7 @@ struct Series {
   long line = 0;          // line of the series in the manifest
   SeriesProtocol protocol;
   bool has_sigma_h = false;
+  bool has_hold = false;  // creep rows (branch = hold, with a time column)
   std::vector<Observation> rows;
 };
 
@@ -50,6 +54,8 @@ struct Dataset {
 };
 
 Dataset read_dataset(const std::string& manifest);  // InputError
+
+const char* branch_name(Branch b);  // "load", "unload", "hold"
 
 // Number fraction of rubber from a volume (area) fraction, for two sizes.
 double number_fraction(double volume_fraction, double d_rigid, double d_soft);

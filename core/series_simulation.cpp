@@ -50,11 +50,13 @@ OedometerConfig series_oedometer(const Series& s, const DepositionConfig& dep) {
   c.max_depth_fraction = dep.max_depth_fraction;
   c.source = s.file;
   c.velocity = s.protocol.piston_speed;
-  double top = 0, peak = 0, bottom = std::numeric_limits<double>::infinity();
+  double top = 0, peak = 0, bottom = std::numeric_limits<double>::infinity(), hold = 0, hold_end = 0;
   for (const Observation& o : s.rows) {
     top = std::max(top, o.sigma_v);
     if (o.branch == Branch::load) peak = std::max(peak, o.sigma_v);
-    else bottom = std::min(bottom, o.sigma_v);
+    if (o.branch == Branch::unload) bottom = std::min(bottom, o.sigma_v);
+    if (o.branch == Branch::hold && hold == 0) hold = o.sigma_v;
+    if (o.branch == Branch::hold) hold_end = o.time;
   }
   c.max_stress = 1.05 * top;
   c.max_strain = 0.6;
@@ -68,6 +70,13 @@ OedometerConfig series_oedometer(const Series& s, const DepositionConfig& dep) {
     c.unload_at = peak;
     c.unload_to = 0.95 * bottom;
     c.max_time += 0.3 * s.protocol.height / s.protocol.piston_speed;
+  }
+  if (hold > 0) {
+    // The hold's first record comes up to one output interval after it
+    // starts; two more, and 2%, cover the last measured time.
+    c.hold_stress = hold;
+    c.hold_duration = 1.02 * hold_end + 3 * c.output_interval;
+    c.max_time += c.hold_duration;
   }
   // A diagnosis reads only the e(sigma_v) curve of timeseries.csv: the
   // pore-network permeability of the first and last rows (a fifth of a
@@ -112,8 +121,13 @@ double interpolate_log(const std::vector<double>& xs, const std::vector<double>&
 
 SimCurve read_curve(const std::string& dir) {
   SimCurve c;
-  double top = 0, bottom = std::numeric_limits<double>::infinity();
+  double t0 = 0, top = 0, bottom = std::numeric_limits<double>::infinity();
   for (const OedometerRecord& q : read_oedometer_series(dir + "/timeseries.csv")) {
+    if (q.branch == OedometerBranch::hold) {  // not on the loading envelope: e falls at one stress
+      if (c.hold.time.empty()) t0 = q.time;
+      c.hold.time.push_back(q.time - t0), c.hold.void_ratio.push_back(q.void_ratio), c.hold.sigma_h.push_back(q.sigma_h);
+      continue;
+    }
     if (q.branch == OedometerBranch::unload) {
       if (q.sigma_v < bottom && q.sigma_v > 0) bottom = q.sigma_v, add_point(c.unload, q);
       continue;
@@ -142,6 +156,16 @@ double unload_at(const SimCurve& c, const std::vector<double>& values, double si
   // peak's dynamic overshoot lies on the loading record).
   if (sigma >= xs.back()) return values.back();
   return interpolate_log(xs, values, sigma);
+}
+
+double hold_at(const SimCurve& c, const std::vector<double>& values, double t) {
+  const std::vector<double>& ts = c.hold.time;
+  if (ts.size() < 2 || t > ts.back()) return std::numeric_limits<double>::quiet_NaN();
+  if (t <= 0) return values.front();
+  const auto it = std::upper_bound(ts.begin(), ts.end(), t);
+  const std::size_t j = std::clamp<std::size_t>(static_cast<std::size_t>(it - ts.begin()), 1, ts.size() - 1);
+  const double w = (t - ts[j - 1]) / (ts[j] - ts[j - 1]);
+  return values[j - 1] + w * (values[j] - values[j - 1]);
 }
 
 }  // namespace sg

@@ -38,7 +38,9 @@ DepositionConfig series_deposition(const ModelSpec& m, const ParamSet& p, const 
 // The oedometer: the series' piston speed, up to 1.05 x its largest stress,
 // with the model's penetration bound. A series with an unloading branch
 // gets one cycle ([cycle]): the piston reverses at the largest loading
-// stress, unloads to below the smallest unloading stress, then reloads.
+// stress, unloads to below the smallest unloading stress, then reloads. A
+// series with hold rows gets a [hold] at their stress, a little longer than
+// their last time.
 OedometerConfig series_oedometer(const Series& s, const DepositionConfig& dep);
 // Loads a deposited packing (RUN_DIR of a deposit) with the model `dep`
 // instead of the one it was deposited with (same bodies; other contact
@@ -57,9 +59,15 @@ struct CurvePoints {
 // maximum (the upper envelope, so dynamic stress drops do not fold it).
 // unload: the unloading branch's records where sigma_v reaches a new
 // minimum (its lower envelope), stored in increasing sigma_v; empty
-// without a cycle.
+// without a cycle. hold: every record of the hold (creep) stage, its time
+// counted from the first of them (the records are 2e-4 of strain at the
+// piston speed apart); empty without a hold.
+struct HoldPoints {
+  std::vector<double> time, void_ratio, sigma_h;  // [s], [-], [Pa]
+};
 struct SimCurve : CurvePoints {
   CurvePoints unload;
+  HoldPoints hold;
 };
 SimCurve read_curve(const std::string& oedometer_dir);  // InputError if unreadable
 // Of the loading: interpolated in log10(sigma_v); the first value below the
@@ -69,5 +77,8 @@ double curve_at(const SimCurve& c, const std::vector<double>& values, double sig
 // log10(sigma_v); the first unloading value above the branch's start, NaN
 // below the smallest stress it reached (or without a branch).
 double unload_at(const SimCurve& c, const std::vector<double>& values, double sigma_v);
+// Of the hold (values: of c.hold) at time t [s] since it began: linear in
+// t; NaN past the hold's last record (or without a hold).
+double hold_at(const SimCurve& c, const std::vector<double>& values, double t);
 
 }  // namespace sg

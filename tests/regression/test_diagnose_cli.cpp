@@ -81,6 +81,13 @@ TEST(DiagnoseCli, UnloadingTheSimulatorCannotRunIsNamed) {
                    "a.csv:5: branch: a reload after unloading is not simulated");
   expect_one_error(setup(kModel, "sigma_v,void_ratio,branch\n1,0.3,load\n4,0.27,load\n5,0.27,unload\n", d, manifest),
                    "a.csv:4: sigma_v: the unloading branch must start below the largest loading stress");
+  // One hold, on the loading branch.
+  for (std::size_t at = 0; (at = manifest.find("branch = \"-\" }", at)) != std::string::npos; at += 10)
+    manifest.replace(at, 14, "branch = \"-\", time = \"s\" }");
+  const std::string head = "sigma_v,void_ratio,branch,time\n1,0.3,load,\n2,0.29,load,\n2,0.288,hold,0\n2,0.287,hold,1\n";
+  expect_one_error(setup(kModel, head + "4,0.27,load,\n4,0.269,hold,0\n", d, manifest),
+                   "a.csv:7: branch: one hold on the loading branch is simulated");
+  expect_one_error(setup(kModel, head + "1,0.29,unload,\n1,0.289,hold,0\n", d, manifest), "a.csv:7: branch: a hold follows loading");
 }
 
 // The example of docs/user_guide.md section 7 reads and checks without error

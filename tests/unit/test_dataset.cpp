@@ -113,5 +113,65 @@ TEST(Dataset, WrittenSeriesReadsBack) {
   EXPECT_DOUBLE_EQ(back.series[0].protocol.piston_speed, 0.01);
 }
 
+// A creep stage: hold rows at the stress of the loading before them, with
+// their time since the hold began (here in minutes, read in s), and the
+// loading after it continuing above the hold's stress.
+const char* kHoldCsv =
+    "sigma_v,void_ratio,branch,time\n1,0.30,load,\n2,0.29,load,\n2,0.288,hold,0\n2.01,0.285,hold,0.5\n1.99,0.284,hold,2\n"
+    "4,0.27,load,\n";
+
+std::string hold_manifest() {
+  std::string m = kSeries;
+  const std::string from = "sigma_h = \"kPa\" }";
+  m.replace(m.find(from), from.size(), "branch = \"-\", time = \"min\" }");
+  return m;
+}
+
+TEST(Dataset, ReadsHoldRowsWithTheirTime) {
+  const Series s = read_dataset(dataset(hold_manifest(), kHoldCsv)).series[0];
+  ASSERT_EQ(s.rows.size(), 6u);
+  EXPECT_TRUE(s.has_hold);
+  EXPECT_EQ(s.rows[2].branch, Branch::hold);
+  EXPECT_DOUBLE_EQ(s.rows[3].time, 30);   // 0.5 min
+  EXPECT_DOUBLE_EQ(s.rows[4].time, 120);  // 2 min
+  EXPECT_DOUBLE_EQ(s.rows[4].sigma_v, 1990);
+  EXPECT_EQ(s.rows[5].branch, Branch::load);
+  // Written and read back: the hold rows keep their branch and time (in s).
+  const Series back = read_dataset(dataset(manifest_series_toml(s, "srm0.csv"), series_csv(s), "_back")).series[0];
+  ASSERT_EQ(back.rows.size(), 6u);
+  EXPECT_EQ(back.rows[4].branch, Branch::hold);
+  EXPECT_NEAR(back.rows[4].time, 120, 1e-9);
+  EXPECT_NEAR(back.rows[5].sigma_v, 4000, 1e-9);
+}
+
+TEST(Dataset, BadHoldRowsAreNamed) {
+  const std::string m = hold_manifest();
+  const std::string head = "sigma_v,void_ratio,branch,time\n1,0.30,load,\n2,0.29,load,\n";
+  struct Case {
+    std::string manifest, csv, expect;
+  };
+  std::string no_time = m;
+  no_time.replace(no_time.find(", time = \"min\""), 14, "");
+  std::string bad_unit = m;
+  bad_unit.replace(bad_unit.find("\"min\""), 5, "\"days\"");
+  const Case cases[] = {
+      {no_time, "sigma_v,void_ratio,branch\n1,0.30,load\n2,0.29,load\n2,0.28,hold\n", "srm0.csv:4: time: a hold row needs the time"},
+      {bad_unit, kHoldCsv, "series[0].columns.time: unknown unit \"days\" (s, min or h)"},
+      {m, head + "2,0.288,hold,1\n2,0.285,hold,0.5\n", "srm0.csv:5: time: not increasing along the hold"},
+      {m, head + "2,0.288,hold,-1\n", "srm0.csv:4: time: must be >= 0"},
+      {m, head + "2,0.288,hold,0\n2.1,0.285,hold,1\n", "srm0.csv:5: sigma_v: a hold keeps its stress"},
+      {m, head + "3,0.288,hold,0\n", ""},  // above the last loading row: the hold's stress was reached between rows
+      {m, head + "1.5,0.288,hold,0\n", "srm0.csv:4: branch: a hold follows loading to its stress"},
+      {m, head + "2,0.288,hold,0\n1.8,0.287,load,\n", "srm0.csv:5: sigma_v: not increasing along the loading branch"},
+      {m, head + "2,0.288,hold,x\n", "srm0.csv:4: time: not a number"},
+      {m, head + "2,0.288,creep,0\n", "srm0.csv:4: branch: \"creep\": must be load, unload or hold"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = error_of(c.manifest, c.csv);
+    if (c.expect.empty()) EXPECT_EQ(e, "") << c.csv;
+    else EXPECT_NE(e.find(c.expect), std::string::npos) << "expected \"" << c.expect << "\", got \"" << e << "\"";
+  }
+}
+
 }  // namespace
 }  // namespace sg

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 struct Row {
   double sigma_v, e;
-  int branch;  // 0 load, 2 unload, 3 reload
+  int branch;  // 0 load, 1 hold, 2 unload, 3 reload
 };
 
 // dir/timeseries.csv with the columns read_oedometer_series reads; sigma_h = sigma_v / 2.
@@ -79,6 +79,26 @@ TEST(SeriesCurve, NoCycleMeansNoUnloadingBranch) {
   EXPECT_EQ(c.sigma_v.size(), 3u);
   EXPECT_TRUE(c.unload.sigma_v.empty());
   EXPECT_TRUE(std::isnan(unload_at(c, c.unload.void_ratio, 2e3)));
+}
+
+// A hold (branch 1) at 4 kPa, records 0.01 s apart, e falling linearly in
+// time: not on the loading envelope, read against the time since its first
+// record; loading resumes after it.
+TEST(SeriesCurve, HoldIsReadAgainstTime) {
+  std::vector<Row> r;
+  for (double s : {1e3, 2e3, 4e3}) r.push_back({s, loading_e(s), 0});
+  for (int k = 0; k < 5; ++k) r.push_back({k % 2 ? 4.01e3 : 3.99e3, loading_e(4e3) - 0.001 * k, 1});  // the servo's wobble
+  r.push_back({6e3, loading_e(6e3) - 0.004, 0});
+  const SimCurve c = read_curve(write_record("sg_series_curve_hold", r));
+  ASSERT_EQ(c.sigma_v.size(), 4u);  // 1, 2, 4, 6 kPa: the 4.01 kPa hold records are not on it
+  ASSERT_EQ(c.hold.time.size(), 5u);
+  EXPECT_NEAR(c.hold.time.back(), 0.04, 1e-12);
+  EXPECT_NEAR(hold_at(c, c.hold.void_ratio, 0.025), loading_e(4e3) - 0.0025, 1e-12);
+  EXPECT_NEAR(hold_at(c, c.hold.sigma_h, 0.01), 4.01e3 / 2, 1e-9);
+  EXPECT_NEAR(hold_at(c, c.hold.void_ratio, 0), loading_e(4e3), 1e-12);
+  EXPECT_TRUE(std::isnan(hold_at(c, c.hold.void_ratio, 0.05)));  // past its last record
+  const SimCurve none = read_curve(write_record("sg_series_curve_load2", {{1e3, 0.3, 0}, {2e3, 0.29, 0}}));
+  EXPECT_TRUE(std::isnan(hold_at(none, none.hold.void_ratio, 0)));
 }
 
 }  // namespace
