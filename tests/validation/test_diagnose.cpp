@@ -61,6 +61,16 @@ std::string named_cause(const std::string& report) {
   return std::regex_search(report, m, std::regex("\"named_cause\": \"([a-z_]*)\"")) ? m[1].str() : "?";
 }
 
+// Writes dir/base.toml (the baseline's deposition config) and dir/model.toml
+// and runs `softgrain diagnose` on the manifest into dir/out.
+CliResult run_diagnosis(const std::string& dir, const std::string& manifest, const std::string& base, const std::string& model) {
+  std::ofstream(dir + "/base.toml") << base;
+  std::ofstream(dir + "/model.toml") << model;
+  const CliResult r = run_cli("diagnose " + manifest + " --model " + dir + "/model.toml -o " + dir + "/out --force");
+  std::printf("%s\n", r.out.c_str());
+  return r;
+}
+
 // The acceptance of a hidden-mechanism test: the named cause is the hidden
 // one, its extension lowers the held-out RMSE by >= 50%, and the parameter
 // `key` it recovers is within 30% of the hidden value.
@@ -113,15 +123,12 @@ SyntheticSpec aspect_ratio_dataset(const ParamSet& hidden, std::uint64_t seed, c
 
 // kn is free over [kn / 4, 5 kn] of the design's.
 CliResult diagnose(const std::string& dir, const std::string& manifest, const std::string& candidates, const Design& g) {
-  std::ofstream(dir + "/base.toml") << disc_model(0.01, g.kn, g.mu);
-  std::ofstream(dir + "/model.toml") << "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [" << g.kn / 4 << ", "
-                                     << 5 * g.kn << "]\n"
-                                     << "[calibration]\nseries = [" << g.calibration << "]\n"
-                                     << "[diagnose]\ncandidates = [" << candidates << "]\n"
-                                     << "samples = 4\nmax_evaluations = " << g.evaluations << "\n";
-  const CliResult r = run_cli("diagnose " + manifest + " --model " + dir + "/model.toml -o " + dir + "/out --force");
-  std::printf("%s\n", r.out.c_str());
-  return r;
+  std::ostringstream model;
+  model << "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [" << g.kn / 4 << ", " << 5 * g.kn << "]\n"
+        << "[calibration]\nseries = [" << g.calibration << "]\n"
+        << "[diagnose]\ncandidates = [" << candidates << "]\n"
+        << "samples = 4\nmax_evaluations = " << g.evaluations << "\n";
+  return run_diagnosis(dir, manifest, disc_model(0.01, g.kn, g.mu), model.str());
 }
 
 // No hidden mechanism, the wall-friction test's design and noise. Measured
@@ -270,12 +277,11 @@ TEST(Diagnose, PredictsTheUnloadingBranch) {
   spec.series.push_back({"hw05", oedometer(0.32, 0.16, g.speed), load, unloading_stresses(load)});
   spec.series.push_back({"hw10", oedometer(0.16, 0.16, g.speed), load, unloading_stresses(load)});
   const std::string manifest = write_synthetic_dataset(spec, dir);
-  std::ofstream(dir + "/base.toml") << disc_model(0.01, g.kn, g.mu);
-  std::ofstream(dir + "/model.toml") << "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [" << g.kn / 4 << ", "
-                                     << 5 * g.kn << "]\n[calibration]\nseries = [\"hw05\"]\n"
-                                     << "[diagnose]\ncandidates = [\"wall_friction\"]\nsamples = 4\nmax_evaluations = 8\n";
-  const CliResult r = run_cli("diagnose " + manifest + " --model " + dir + "/model.toml -o " + dir + "/out --force");
-  std::printf("%s\n", r.out.c_str());
+  std::ostringstream model;
+  model << "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [" << g.kn / 4 << ", " << 5 * g.kn
+        << "]\n[calibration]\nseries = [\"hw05\"]\n"
+        << "[diagnose]\ncandidates = [\"wall_friction\"]\nsamples = 4\nmax_evaluations = 8\n";
+  const CliResult r = run_diagnosis(dir, manifest, disc_model(0.01, g.kn, g.mu), model.str());
   ASSERT_EQ(r.code, 0);
   const std::string report = read_text(dir + "/out/report.json");
   EXPECT_EQ(json_number(report, "\"baseline\"", "points_unloading_calibration"), 4);
@@ -369,15 +375,81 @@ TEST(Diagnose, DISABLED_FindsHiddenHertzContacts) {
   h.numbers.push_back({"contact.kn", hidden});
   const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_hertz").string();
   const std::string manifest = write_synthetic_dataset(stress_range_dataset(h, 5), dir);
-  std::ofstream(dir + "/base.toml") << disc_model(0.01);
-  std::ofstream(dir + "/model.toml") << "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [5e6, 1e8]\n"
-                                        "[calibration]\nseries = [\"lo\", \"mid\"]\n"
-                                        "[diagnose]\ncandidates = [\"wall_friction\", \"rolling_resistance\", \"hertz_contact\"]\n"
-                                        "samples = 4\nmax_evaluations = 20\ntest_top = 3\n";
-  const CliResult r = run_cli("diagnose " + manifest + " --model " + dir + "/model.toml -o " + dir + "/out --force");
-  std::printf("%s\n", r.out.c_str());
+  const CliResult r = run_diagnosis(dir, manifest, disc_model(0.01),
+                                    "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [5e6, 1e8]\n"
+                                    "[calibration]\nseries = [\"lo\", \"mid\"]\n"
+                                    "[diagnose]\ncandidates = [\"wall_friction\", \"rolling_resistance\", \"hertz_contact\"]\n"
+                                    "samples = 4\nmax_evaluations = 20\ntest_top = 3\n");
   ASSERT_EQ(r.code, 0);
   expect_found(read_text(dir + "/out/report.json"), "hertz_contact", "contact.kn", hidden);
+}
+
+// Hidden rubber viscosity, seen in creep (docs/discrepancy.md, "Rubber
+// viscosity"). The loading curve barely feels a Maxwell branch (session 19:
+// at most 0.010 on e(10) - e(100 kPa) against a packing scatter of 0.02), but
+// at a constant stress an elastic sample holds its void ratio and a viscous
+// one creeps. The data: oedometer creep tests of a 70% rubber mixture (24
+// discs, d = 2 cm, 10% size spread, in a 0.112 m box; the rubber EFG discs
+// of E = 1 MPa, nu 0.495, node spacing 5 mm; rigid-rigid k_n 2e8 Pa/m),
+// loaded at 5 cm/s to 40 kPa (calibration) or 80 kPa (held out) and held
+// there, e read at 8 times from 0.02 to 0.3 s of the hold; the truth's
+// rubber has a Maxwell branch of share 0.5 and relaxation time tau drawn
+// log-uniformly in [0.03, 0.12] s of the candidate's [1e-3, 1] s (a branch
+// of share 0.5 creeps under a constant stress with the retardation time
+// 2 tau, 0.06-0.24 s, inside the hold); 2 specimens per series, noise
+// 0.0005 on e (a tenth of the creep at 0.3 s). The baseline: elastic EFG
+// rubber, E free in [0.4, 2.5] MPa, one packing per series. With compare =
+// "change" the hold rows are compared as the creep since the first of them:
+// the piston's switch from speed to stress control sets off a settling in
+// the first hundredths of a second (0.0008-0.0018 of e after a 3 cm/s
+// loading, up to 0.01 after 10 cm/s) that differs between packings.
+// Why 70% rubber and >= 40 kPa: at 50% rubber and 25 kPa (20 discs) the
+// creep comes in rearrangement steps of up to 0.008, in the elastic model
+// too, and the recovered tau was 7 times the truth's; at 70% the creep
+// curves of three packings agree within a few 1e-4 (scratch runs).
+// Measured (session 20): seed 3, hidden tau 0.0651 s: named (signature
+// share 0.92; wall friction has no creep signature and is not tested),
+// recovered 0.0750 (+15.2%), held-out gain 74.3%, dBIC -31.2;
+// 27 simulations (9 min beside a second run on 2 cores; alone about 4 min,
+// 320 CPU s). Scratch runs of the same design: seed 5, hidden 0.0763: named,
+// +22.0%, gain 53.8%; seed 7, hidden 0.0854: named, +4.2%, gain 50.1%. The
+// gain is the item with the least margin: the creep's growth with stress
+// differs between packings more than its time course. At 3 cm/s and a
+// 0.4 s hold (14 evaluations, seed 3, hidden 0.0737): +3.8%, gain 85%, but
+// 350 s; at 10 cm/s the settling swamps the creep (+616%).
+std::string soft_model() {
+  return "[run]\nmax_time = 3.0\n[grains]\nrigid_shape = \"disk\"\n[grains.soft]\nE = 1e6\nnode_spacing = 0.005\n"
+         "damping = 200\nmaxwell_ratio = 0\nmaxwell_time = 0.1\n"
+         "[contact]\nkn = 2e8\nkt = 2e8\nmu = 0.1\ndisk_contact_length = 0.01\n[contact.wall]\nmu = 0.01\n"
+         "[safety]\nmax_depth_fraction = 0.3\n";
+}
+
+TEST(Diagnose, FindsHiddenRubberViscosityInCreep) {
+  std::mt19937_64 rng(3);
+  const double tau = 0.03 * std::pow(0.12 / 0.03, std::uniform_real_distribution<double>(0, 1)(rng));
+  SyntheticSpec spec;
+  spec.config_toml = soft_model();
+  spec.rubber = "soft";
+  spec.hidden.numbers = {{"grains.soft.maxwell_ratio", 0.5}, {"grains.soft.maxwell_time", tau}};
+  spec.noise = 0.0005;
+  spec.seed = 3;
+  spec.specimens = 2;
+  SeriesProtocol p = oedometer(0.112, 0.085, 0.05);
+  p.diameter_spread = 0.1;
+  p.soft_fraction = 0.7;
+  const std::vector<double> times = {0.02, 0.05, 0.075, 0.1, 0.15, 0.2, 0.25, 0.3};
+  spec.series.push_back({"creep40", p, {40e3}, {}, times});
+  spec.series.push_back({"creep80", p, {80e3}, {}, times});
+  const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_visco").string();
+  const std::string manifest = write_synthetic_dataset(spec, dir);
+  // Elastic rubber, E free; one packing per series (the creep curves of
+  // different packings agree within a few 1e-4).
+  const std::string model = "[model]\nconfig = \"base.toml\"\nrubber = \"soft\"\n[free]\n\"grains.soft.E\" = [4e5, 2.5e6]\n"
+                            "[calibration]\nseries = [\"creep40\"]\n[diagnose]\ncandidates = [\"rubber_viscosity\", \"wall_friction\"]\n"
+                            "samples = 1\nmax_evaluations = 10\ntest_top = 2\n";
+  const CliResult r = run_diagnosis(dir, manifest, soft_model(), model);
+  ASSERT_EQ(r.code, 0);
+  expect_found(read_text(dir + "/out/report.json"), "rubber_viscosity", "grains.soft.maxwell_time", tau);
 }
 
 }  // namespace
