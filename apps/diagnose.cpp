@@ -559,6 +559,7 @@ void check_branches(const Series& s) {
     }
   }
 }
+
 }  // namespace
 
 double held_out_gain(const Fit& base, const Fit& ext) {

@@ -232,8 +232,8 @@ cv::Mat3b fit_figure(const Diagnosis& d, const Dataset& data, bool k0, bool cree
   return line_plot(a, lines, {900, 640});
 }
 
-// Residuals (model - measured) against log10 sigma_v, per series (hold
-// rows: at their stress).
+// Residuals (model - measured) against log10 sigma_v, per series, on the
+// loading and unloading rows (the hold rows' fit is creep.png).
 cv::Mat3b residual_figure(const Diagnosis& d, const Dataset& data) {
   std::vector<app::Series> lines;
   double x0 = 1e9, x1 = -1e9, y = 1e-4;
