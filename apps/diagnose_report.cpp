@@ -69,7 +69,7 @@ bool has_k0(const Dataset& data) {
 }
 
 bool has_hold(const Dataset& data) {
-  return std::any_of(data.series.begin(), data.series.end(), [](const sg::Series& s) { return s.has_hold; });
+  return std::any_of(data.series.begin(), data.series.end(), [](const sg::Series& s) { return s.has_hold(); });
 }
 
 const Fit* named_fit(const Diagnosis& d) {
@@ -198,7 +198,7 @@ cv::Mat3b fit_figure(const Diagnosis& d, const Dataset& data, bool k0, bool cree
   const Fit* ext = named_fit(d);
   int k = 0;
   for (const sg::Series& s : data.series) {
-    if ((k0 && !s.has_sigma_h) || (creep && !s.has_hold)) continue;
+    if ((k0 && !s.has_sigma_h) || (creep && !s.has_hold())) continue;
     for (const Branch b : figure_branches(creep)) {
       const auto rows = branch_rows(s, b);
       if (rows.empty()) continue;

@@ -13,6 +13,10 @@ namespace fs = std::filesystem;
 
 namespace sg {
 
+bool Series::has_hold() const {
+  return std::any_of(rows.begin(), rows.end(), [](const Observation& o) { return o.branch == Branch::hold; });
+}
+
 const Series* Dataset::find(const std::string& n) const {
   for (const Series& s : series)
     if (s.name == n) return &s;
@@ -169,7 +173,8 @@ double hold_time(const std::string& file, long line, const std::vector<ColumnSpe
 // too) and decreases while unloading; a hold keeps the stress of its first
 // row (within 2%, a creep test's servo) with time increasing, and follows
 // loading to that stress.
-void check_order(const Series& s, const Observation& o) {
+// hold_stress: of the hold under way (its first row's), set when one starts.
+void check_order(const Series& s, const Observation& o, double& hold_stress) {
   if (s.rows.empty()) {
     if (o.branch != Branch::load) throw InputError(s.file, o.line, "branch", "a series starts with loading");
     return;
@@ -181,13 +186,13 @@ void check_order(const Series& s, const Observation& o) {
     throw InputError(s.file, o.line, "sigma_v", "not decreasing along the unloading branch");
   if (o.branch != Branch::hold) return;
   if (prev.branch == Branch::hold) {
-    std::size_t first = s.rows.size() - 1;
-    while (first > 0 && s.rows[first - 1].branch == Branch::hold) --first;
-    if (std::abs(o.sigma_v / s.rows[first].sigma_v - 1) > 0.02)
+    if (std::abs(o.sigma_v / hold_stress - 1) > 0.02)
       throw InputError(s.file, o.line, "sigma_v", "a hold keeps its stress: more than 2% from the hold's first row");
     if (!(o.time > prev.time)) throw InputError(s.file, o.line, "time", "not increasing along the hold");
   } else if (prev.branch != Branch::load || o.sigma_v < 0.98 * prev.sigma_v) {
     throw InputError(s.file, o.line, "branch", "a hold follows loading to its stress (the previous row)");
+  } else {
+    hold_stress = o.sigma_v;
   }
 }
 
@@ -197,6 +202,7 @@ void read_rows(Series& s, const std::vector<ColumnSpec>& cols) {
   std::string text;
   long line = 0;
   std::map<std::string, int> at;
+  double hold_stress = 0;  // [Pa] of the hold under way
   while (std::getline(in, text)) {
     ++line;
     if (text.find_first_not_of(" \t\r") == std::string::npos || text[0] == '#') continue;
@@ -233,7 +239,7 @@ void read_rows(Series& s, const std::vector<ColumnSpec>& cols) {
     if (o.sigma_v <= 0) throw InputError(s.file, line, "sigma_v", "must be > 0 (a compression test)");
     if (o.void_ratio <= 0) throw InputError(s.file, line, "void_ratio", "must be > 0");
     if (o.branch == Branch::hold) o.time = hold_time(s.file, line, cols, time_cell);
-    check_order(s, o);
+    check_order(s, o, hold_stress);
     s.rows.push_back(o);
   }
   if (s.rows.size() < 3) throw InputError(s.file, line, "rows", "fewer than 3 observations");
@@ -274,7 +280,6 @@ Dataset read_dataset(const std::string& manifest) {
     for (const ColumnSpec& c : cols) s.has_sigma_h = s.has_sigma_h || c.name == "sigma_h";
     t.finish();
     read_rows(s, cols);
-    for (const Observation& o : s.rows) s.has_hold = s.has_hold || o.branch == Branch::hold;
     d.series.push_back(std::move(s));
   }
   root.finish();
@@ -299,20 +304,21 @@ std::string manifest_series_toml(const Series& s, const std::string& csv_name) {
     << "  # m/s\nwidth = " << p.width << "  # m\nheight = " << p.height << "  # m\ndiameter = " << p.diameter
     << "  # m\nsoft_diameter = " << p.soft_diameter << "  # m\ndiameter_spread = " << p.diameter_spread
     << "\ninitial_state = \"" << p.initial_state << "\"\ncolumns = { sigma_v = \"kPa\", void_ratio = \"-\""
-    << (s.has_sigma_h ? ", sigma_h = \"kPa\"" : "") << ", branch = \"-\"" << (s.has_hold ? ", time = \"s\"" : "") << " }\n\n";
+    << (s.has_sigma_h ? ", sigma_h = \"kPa\"" : "") << ", branch = \"-\"" << (s.has_hold() ? ", time = \"s\"" : "") << " }\n\n";
   return o.str();
 }
 
 std::string series_csv(const Series& s) {
   std::ostringstream o;
   o.precision(8);
-  o << "sigma_v,void_ratio" << (s.has_sigma_h ? ",sigma_h" : "") << ",branch" << (s.has_hold ? ",time" : "") << "\n";
+  const bool hold = s.has_hold();
+  o << "sigma_v,void_ratio" << (s.has_sigma_h ? ",sigma_h" : "") << ",branch" << (hold ? ",time" : "") << "\n";
   for (const Observation& r : s.rows) {
     o << r.sigma_v / 1e3 << ',' << r.void_ratio;
     if (s.has_sigma_h) o << ',' << r.sigma_h / 1e3;
     o << ',' << branch_name(r.branch);
-    if (s.has_hold) o << ',';
-    if (s.has_hold && r.branch == Branch::hold) o << r.time;  // [s]; empty on the other rows
+    if (hold) o << ',';
+    if (hold && r.branch == Branch::hold) o << r.time;  // [s]; empty on the other rows
     o << '\n';
   }
   return o.str();

@@ -41,8 +41,8 @@ struct Series {
   long line = 0;          // line of the series in the manifest
   SeriesProtocol protocol;
   bool has_sigma_h = false;
-  bool has_hold = false;  // creep rows (branch = hold, with a time column)
   std::vector<Observation> rows;
+  bool has_hold() const;  // creep rows (branch = hold, with a time column)
 };
 
 struct Dataset {

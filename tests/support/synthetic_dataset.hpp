@@ -78,7 +78,6 @@ inline std::string write_synthetic_dataset(const SyntheticSpec& spec, const std:
     for (double sv : q.sigma_v) s.rows.push_back({sv, 0.25, std::nan(""), Branch::load, 0});
     for (double t : q.hold_times) s.rows.push_back({q.sigma_v.back(), 0.25, std::nan(""), Branch::hold, 0, t});
     for (double sv : q.unload_sigma_v) s.rows.push_back({sv, 0.25, std::nan(""), Branch::unload, 0});
-    s.has_hold = !q.hold_times.empty();
     for (int j = 0; j < spec.specimens; ++j) {
       const std::string run = dir + "/work/" + q.name + "_" + std::to_string(j);
       // Prepared by the truth's config, loaded with the hidden mechanism on

@@ -130,7 +130,7 @@ std::string hold_manifest() {
 TEST(Dataset, ReadsHoldRowsWithTheirTime) {
   const Series s = read_dataset(dataset(hold_manifest(), kHoldCsv)).series[0];
   ASSERT_EQ(s.rows.size(), 6u);
-  EXPECT_TRUE(s.has_hold);
+  EXPECT_TRUE(s.has_hold());
   EXPECT_EQ(s.rows[2].branch, Branch::hold);
   EXPECT_DOUBLE_EQ(s.rows[3].time, 30);   // 0.5 min
   EXPECT_DOUBLE_EQ(s.rows[4].time, 120);  // 2 min
