@@ -416,7 +416,7 @@ TEST(Diagnose, DISABLED_FindsHiddenHertzContacts) {
 // gain is the item with the least margin: the creep's growth with stress
 // differs between packings more than its time course. At 3 cm/s and a
 // 0.4 s hold (14 evaluations, seed 3, hidden 0.0737): +3.8%, gain 85%, but
-// 350 s; at 10 cm/s the settling swamps the creep (+616%).
+// 420 CPU s; at 10 cm/s the settling swamps the creep (+616%).
 std::string soft_model() {
   return "[run]\nmax_time = 3.0\n[grains]\nrigid_shape = \"disk\"\n[grains.soft]\nE = 1e6\nnode_spacing = 0.005\n"
          "damping = 200\nmaxwell_ratio = 0\nmaxwell_time = 0.1\n"
