@@ -160,11 +160,11 @@ Branch parse_branch(const std::string& file, long line, const std::string& cell)
   throw InputError(file, line, "branch", "\"" + cell + "\": must be load, unload or hold");
 }
 
-// [s] of a hold row: its time since the hold began, >= 0.
-double hold_time(const std::string& file, long line, const std::vector<ColumnSpec>& cols, const std::string& cell) {
-  const auto c = std::find_if(cols.begin(), cols.end(), [](const ColumnSpec& k) { return k.name == "time"; });
-  if (c == cols.end()) throw InputError(file, line, "time", "a hold row needs the time since the hold began (state the column's unit)");
-  const double t = parse_value(file, line, "time", cell) * c->factor;
+// [s] of a hold row: its time since the hold began, >= 0 (time: the
+// column's spec, null when the manifest states none).
+double hold_time(const std::string& file, long line, const ColumnSpec* time, const std::string& cell) {
+  if (!time) throw InputError(file, line, "time", "a hold row needs the time since the hold began (state the column's unit)");
+  const double t = parse_value(file, line, "time", cell) * time->factor;
   if (t < 0) throw InputError(file, line, "time", "must be >= 0 (time since the hold began)");
   return t;
 }
@@ -221,6 +221,7 @@ void read_rows(Series& s, const std::vector<ColumnSpec>& cols) {
     o.line = line;
     o.sigma_h = std::nan("");
     std::string time_cell;
+    const ColumnSpec* time = nullptr;
     for (const ColumnSpec& c : cols) {
       const std::string& cell = cells[at[c.name]];
       if (c.name == "branch") {
@@ -228,7 +229,7 @@ void read_rows(Series& s, const std::vector<ColumnSpec>& cols) {
         continue;
       }
       if (c.name == "time") {  // read below: only hold rows need one
-        time_cell = cell;
+        time_cell = cell, time = &c;
         continue;
       }
       const double v = parse_value(s.file, line, c.name, cell) * c.factor;
@@ -238,7 +239,7 @@ void read_rows(Series& s, const std::vector<ColumnSpec>& cols) {
     }
     if (o.sigma_v <= 0) throw InputError(s.file, line, "sigma_v", "must be > 0 (a compression test)");
     if (o.void_ratio <= 0) throw InputError(s.file, line, "void_ratio", "must be > 0");
-    if (o.branch == Branch::hold) o.time = hold_time(s.file, line, cols, time_cell);
+    if (o.branch == Branch::hold) o.time = hold_time(s.file, line, time, time_cell);
     check_order(s, o, hold_stress);
     s.rows.push_back(o);
   }

@@ -108,13 +108,19 @@ void add_point(CurvePoints& p, const OedometerRecord& q) {
   p.sigma_h.push_back(q.sigma_h);
 }
 
-// values at sigma in [xs.front(), xs.back()] (xs increasing), linear in log10(sigma).
-double interpolate_log(const std::vector<double>& xs, const std::vector<double>& values, double sigma) {
-  const auto it = std::lower_bound(xs.begin(), xs.end(), sigma);
+// values at x in [xs.front(), xs.back()] (xs increasing), linear in axis(x).
+template <class Axis>
+double interpolate(const std::vector<double>& xs, const std::vector<double>& values, double x, Axis axis) {
+  const auto it = std::lower_bound(xs.begin(), xs.end(), x);
   const std::size_t j = std::clamp<std::size_t>(static_cast<std::size_t>(it - xs.begin()), 1, xs.size() - 1);
-  const double l0 = std::log10(xs[j - 1]), l1 = std::log10(xs[j]);
-  const double t = l1 > l0 ? (std::log10(sigma) - l0) / (l1 - l0) : 0;
+  const double l0 = axis(xs[j - 1]), l1 = axis(xs[j]);
+  const double t = l1 > l0 ? (axis(x) - l0) / (l1 - l0) : 0;
   return values[j - 1] + t * (values[j] - values[j - 1]);
+}
+
+// Stress curves are linear in log10(sigma_v).
+double interpolate_log(const std::vector<double>& xs, const std::vector<double>& values, double sigma) {
+  return interpolate(xs, values, sigma, [](double v) { return std::log10(v); });
 }
 
 }  // namespace
@@ -162,10 +168,7 @@ double hold_at(const SimCurve& c, const std::vector<double>& values, double t) {
   const std::vector<double>& ts = c.hold.time;
   if (ts.size() < 2 || t > ts.back()) return std::numeric_limits<double>::quiet_NaN();
   if (t <= 0) return values.front();
-  const auto it = std::upper_bound(ts.begin(), ts.end(), t);
-  const std::size_t j = std::clamp<std::size_t>(static_cast<std::size_t>(it - ts.begin()), 1, ts.size() - 1);
-  const double w = (t - ts[j - 1]) / (ts[j] - ts[j - 1]);
-  return values[j - 1] + w * (values[j] - values[j - 1]);
+  return interpolate(ts, values, t, [](double v) { return v; });
 }
 
 }  // namespace sg
