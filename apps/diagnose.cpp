@@ -102,6 +102,7 @@ class Evaluator {
         fs::create_directories(fs::path(pd).parent_path());
         const DepositionConfig dep = series_deposition(model_.spec, nominal, *s, k);
         tasks.push_back({[dep, pd] {
+                           set_threads(1);  // one thread per run: the runs share the cores (jobs_ at a time)
                            RunOptions o;
                            o.progress = false, o.force = true, o.out_dir = pd;
                            run_deposition(dep, o);

@@ -89,6 +89,7 @@ inline std::string write_synthetic_dataset(const SyntheticSpec& spec, const std:
       const DepositionConfig dep = series_deposition(truth, spec.hidden, s, seed);
       const OedometerConfig oedo = series_oedometer(s, dep);
       tasks.push_back({[prepared, dep, oedo, run] {
+                         set_threads(1);  // the specimens share the cores, one thread each
                          RunOptions o;
                          o.progress = false, o.force = true, o.out_dir = run + "/deposit";
                          run_deposition(prepared, o);
