@@ -11,6 +11,7 @@
 #include <functional>
 #include <limits>
 #include <numeric>
+#include <set>
 
 namespace fs = std::filesystem;
 
@@ -86,19 +87,26 @@ class Evaluator {
 
   // Common random packings: each (series, sample, rubber representation)
   // is deposited once, with the model config's own values, and every
-  // evaluation compresses those grains with its parameters.
-  std::string packing(const Series& s, int k, const std::string& rubber) const {
-    return dir_ + "/packings/" + rubber + "/" + s.name + "_" + std::to_string(k);
+  // evaluation compresses those grains with its parameters. Series with the
+  // same deposition (box, grains and count; the seed is the sample's) share
+  // the first one's packing: a second deposit would give the same grains.
+  std::string packing(const Series& s, int k, const std::string& rubber) {
+    ParamSet nominal;
+    nominal.rubber = rubber;
+    const std::string key = rubber + "\n" + to_toml(series_deposition(model_.spec, nominal, s, k));
+    return packings_.emplace(key, dir_ + "/packings/" + rubber + "/" + s.name + "_" + std::to_string(k)).first->second;
   }
+
 
   void deposit_packings(const std::vector<const Series*>& series, const std::string& rubber) {
     std::vector<ProcessTask> tasks;
+    std::set<std::string> queued;
     ParamSet nominal;
     nominal.rubber = rubber;
     for (const Series* s : series)
       for (int k = 1; k <= model_.samples; ++k) {
         const std::string pd = packing(*s, k, rubber);
-        if (fs::exists(pd + "/final.h5") || fs::exists(pd + ".failed")) continue;
+        if (fs::exists(pd + "/final.h5") || fs::exists(pd + ".failed") || !queued.insert(pd).second) continue;
         fs::create_directories(fs::path(pd).parent_path());
         const DepositionConfig dep = series_deposition(model_.spec, nominal, *s, k);
         tasks.push_back({[dep, pd] {
@@ -240,6 +248,7 @@ class Evaluator {
   bool quiet_;
   int jobs_, count_ = 0, simulations_ = 0;
   std::map<std::string, Evaluation> memo_;
+  std::map<std::string, std::string> packings_;  // deposition config -> its packing directory
 };
 
 // Sums of squared residuals of e and of K0 (a level, never anchored), over
