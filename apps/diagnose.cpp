@@ -179,7 +179,11 @@ class Evaluator {
       for (int k = 1; k <= model_.samples; ++k, ++t) {
         if (codes[t] != 0) {
           ++e.failed;
-          continue;
+          // A run the simulator stopped (exit 3: e.g. a soft contact at the
+          // penetration bound under a stress the model cannot carry) wrote
+          // its curve up to the stop: the rows it reached are compared, and
+          // those beyond are charged kMissing like a curve that ends early.
+          if (codes[t] != 3 || !fs::exists(dirs[t] + "/oedometer/timeseries.csv")) continue;
         }
         curves.push_back(read_curve(dirs[t] + "/oedometer"));
         if (k == 1) e.curve[s->name] = curves.back();

@@ -119,8 +119,13 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
   };
   for (const sg::Series& s : data.series) {
     const std::vector<double> r = residuals(d.baseline.all, s);
+    // Rows the model's curves did not reach (charged 0.5 in the fit) are
+    // left out of the mean and RMSE here, and counted.
+    const auto reached = std::count_if(r.begin(), r.end(), [](double v) { return std::isfinite(v); });
     o << "| " << s.name << " | " << s.protocol.soft_fraction << " | " << s.protocol.piston_speed << " | "
-      << s.protocol.height / s.protocol.width << " | " << r.size() << " | ";
+      << s.protocol.height / s.protocol.width << " | " << r.size();
+    if (static_cast<std::size_t>(reached) < r.size()) o << " (" << reached << " reached)";
+    o << " | ";
     stats(r, o);
     stats(k0_residuals(d.baseline.all, s), o);
     for (const Branch b : {Branch::unload, Branch::hold}) {
@@ -134,7 +139,8 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
        "measured stresses, on the loading rows and, where a series has them, on the unloading rows (the simulated "
        "unloading branch of one unload-reload cycle) and on the hold rows (e at the measured time of the simulated "
        "hold; with compare = \"change\" the creep since the hold's first row); the signature shares use the loading and "
-       "hold rows.\n\n"
+       "hold rows. \"(k reached)\": the model's curves end below the other rows' stresses (a stopped simulation); those "
+       "rows are charged a residual of 0.5 in the fit and left out of the mean and RMSE here.\n\n"
     << "## Candidate causes, ranked by residual signature\n\n"
     << "| mechanism | signature share | tested | held-out RMSE of e | gain | dBIC | parameters |\n|---|---|---|---|---|---|---|\n";
   for (const CandidateScore& c : d.candidates) {

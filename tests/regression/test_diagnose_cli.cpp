@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <regex>
 #include <string>
 
 namespace sg::test {
@@ -101,6 +104,40 @@ TEST(DiagnoseCli, ExampleDatasetAndModelPassTheCheck) {
   const CliResult bad = run_cli("diagnose " + f.manifest + " --model " + f.model + " --check");
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("a.csv:3: void_ratio: NaN"), std::string::npos) << bad.out;
+}
+
+// A model too soft for the measured stresses: its runs stop at the
+// penetration bound (exit 3) part way up. The curve each wrote up to the
+// stop is compared; the rows beyond are charged 0.5 (docs/discrepancy.md),
+// so the calibration RMSE lies between the reached rows' misfit and 0.5,
+// and the report counts the rows reached. About 15 soft discs, 4 evaluations.
+TEST(DiagnoseCli, AStoppedRunIsComparedUpToWhereItStopped) {
+  const std::string d = "sg_diagnose_cli_stopped";
+  std::string manifest = kManifest;
+  for (std::size_t at = 0; (at = manifest.find("width = 0.16\nheight = 0.16", at)) != std::string::npos; at += 10)
+    manifest.replace(at, 26, "width = 0.10\nheight = 0.06");
+  const Files f = setup("[model]\nconfig = \"soft.toml\"\n[free]\n\"contact.kn\" = [5e6, 1e7]\n[calibration]\nseries = [\"a\"]\n"
+                        "[diagnose]\ncandidates = []\nsamples = 1\nmax_evaluations = 4\n",
+                        "sigma_v,void_ratio\n1,0.30\n2,0.28\n5,0.24\n20,0.15\n100,0.05\n400,0.02\n", d, manifest);
+  write_temp_file(d, "soft.toml", "[grains]\nrigid_shape = \"disk\"\n[contact]\nkn = 1e7\nkt = 1e7\n[safety]\nmax_depth_fraction = 0.3\n");
+  const CliResult r = run_cli("diagnose " + f.manifest + " --model " + f.model + " -o " + f.out + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream md(f.out + "/report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(text, m, std::regex("\\| a \\| [^|]*\\| [^|]*\\| [^|]*\\| 6 \\(([0-9]) reached\\)"))) << text;
+  const int reached = std::stoi(m[1].str());
+  EXPECT_GE(reached, 2);  // the anchor row and at least one compared row
+  EXPECT_LT(reached, 6);
+  std::ifstream js(f.out + "/report.json");
+  const std::string json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  const std::size_t k = json.find("\"rmse_calibration\":");
+  ASSERT_NE(k, std::string::npos) << json;
+  const double rmse = std::strtod(json.c_str() + k + 19, nullptr);
+  // 5 compared rows (the first is the anchor), 6 - reached of them charged 0.5.
+  const double charged = 0.5 * std::sqrt((6.0 - reached) / 5.0);
+  EXPECT_GE(rmse, charged);
+  EXPECT_LT(rmse, charged + 0.2);
 }
 
 }  // namespace
