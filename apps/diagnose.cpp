@@ -97,7 +97,6 @@ class Evaluator {
     return packings_.emplace(key, dir_ + "/packings/" + rubber + "/" + s.name + "_" + std::to_string(k)).first->second;
   }
 
-
   void deposit_packings(const std::vector<const Series*>& series, const std::string& rubber) {
     std::vector<ProcessTask> tasks;
     std::set<std::string> queued;
@@ -647,17 +646,26 @@ Diagnosis run_diagnosis(const Dataset& data, const DiagnoseModel& model, const s
     const std::vector<Mechanism> mechanisms = candidate_mechanisms();
     const Mechanism m = *std::find_if(mechanisms.begin(), mechanisms.end(), [&](const Mechanism& k) { return k.name == c.name; });
     // The mechanism's parameter: added, or in place of the free parameter
-    // of the same key (index j).
-    std::vector<FreeParam> params = model.free;
-    std::vector<double> u;
-    for (std::size_t i = 0; i < model.free.size(); ++i) u.push_back(model.free[i].unit(dg.baseline.values[i]));
+    // of the same key (index j). Rubber made deformable has no rubber discs
+    // left, so the baseline's contact.disk.* parameters (theirs) are dropped:
+    // a direction that changes nothing would cost the simplex evaluations
+    // and the BIC a parameter.
+    const bool drops_disks = m.fixed.rubber == "soft" && model.spec.rubber != "soft";
+    std::vector<FreeParam> params;
+    std::vector<double> u, kept;  // kept: the baseline's optimum of params
+    for (std::size_t i = 0; i < model.free.size(); ++i) {
+      if (drops_disks && model.free[i].key.rfind("contact.disk.", 0) == 0) continue;
+      params.push_back(model.free[i]);
+      kept.push_back(dg.baseline.values[i]);
+      u.push_back(model.free[i].unit(kept.back()));
+    }
     std::size_t j = 0;
     while (j < params.size() && params[j].key != m.param.key) ++j;
     std::vector<double> off;  // the baseline's optimum: the mechanism at the model config's value (or its low bound)
     if (j < params.size()) {
       params[j] = m.param;
       off = u;
-      off[j] = m.param.unit(dg.baseline.values[j]);
+      off[j] = m.param.unit(kept[j]);
     } else {
       params.push_back(m.param);
       off = u;
