@@ -452,5 +452,71 @@ TEST(Diagnose, FindsHiddenRubberViscosityInCreep) {
   expect_found(read_text(dir + "/out/report.json"), "rubber_viscosity", "grains.soft.maxwell_time", tau);
 }
 
+// Hidden deformable rubber (docs/discrepancy.md, "Deformable rubber"). The
+// data: oedometer tests of 24 rubber grains (d = 2 cm, 10% size spread, in a
+// 0.112 m box, H/W 0.8), EFG Neo-Hookean discs (nu 0.495, node spacing 5 mm)
+// of E drawn log-uniformly in [1.5, 4] MPa of the candidate's [1, 50] MPa;
+// all contacts stiff (k_n 1e10 Pa/m, mu 0.5), so that the sample compresses
+// by deforming its rubber; 5 cm/s; calibration rows 40-250 kPa, held-out
+// rows 250-800 kPa of a second series; 2 specimens per series, noise 0.002
+// on e. The baseline: the rubber as rigid discs with their own linear
+// contact, contact.disk.kn free in [5e7, 2e9] Pa/m, 2 packings per series.
+// A disc contact gives way in proportion to its force, a nearly
+// incompressible rubber grain less and less as it fills the pores (e levels
+// off near 0 at 800 kPa-1 MPa), so the disc model fitted to 250 kPa
+// over-predicts the compression above it, and at 450-800 kPa its packings
+// reach the penetration bound (those rows are charged 0.5).
+// compare = "void_ratio": E sets the void ratio the rubber squeezes down to
+// at a stress (plain runs, three packings, 320 kPa: e 0.089 +- 0.010 at E
+// 2 MPa, 0.146 +- 0.018 at 4 MPa), while with compare = "change" it is mostly
+// a shift along log sigma that the anchor removes (a factor 2 in E changes
+// e(20) - e(320 kPa) by 0.03, against a packing scatter of 0.015-0.02).
+// Why rubber alone: with rigid discs in the sample (70% and 40% rubber, mu
+// 0.1) a specimen's curve jumped by 0.05 in a rearrangement; calibrated at
+// 70% and held out at 40%, the disc baseline predicted 40% better than the
+// EFG extension (held-out RMSE 0.011 against 0.024).
+// Measured (session 21, three seeds side by side on 2 cores, 10-11 min
+// each; seed 3 alone with held-out rows to 400 kPa: 235 s):
+//   seed 3: hidden E 2.595 MPa, recovered 2.391 (-7.8%), gain 98.1%, dBIC -18.3
+//   seed 5: hidden 2.903, recovered 3.573 (+23.1%), gain 94.0%, dBIC -15.6
+//   seed 7: hidden 3.144, recovered 3.751 (+19.3%), gain 96.9%, dBIC -19.9
+// On the held-out rows the disc model reached (2, 4 and 3 of 5), its RMSE
+// is 0.046 / 0.020 / 0.049 against the extension's 0.0081 / 0.0142 / 0.0035
+// on the same rows (gains 82 / 30 / 93%): at seed 5 the pass rests on the
+// row at 800 kPa, which the disc model cannot reach. Recovered E
+// errs high at seeds 5 and 7: the data's specimens and the model's packings
+// differ in level by about 0.01 of e, which is 15% of E here.
+std::string rubber_model() {
+  return "[run]\nmax_time = 3.0\n[grains]\nrigid_shape = \"disk\"\n[grains.soft]\nE = 2e6\nnode_spacing = 0.005\n"
+         "damping = 200\n"
+         "[contact]\nkn = 1e10\nkt = 1e10\nmu = 0.5\ndisk_contact_length = 0.01\n[contact.disk]\nkn = 2e8\nkt = 2e8\n"
+         "[contact.wall]\nmu = 0.01\n[safety]\nmax_depth_fraction = 0.3\n";
+}
+
+TEST(Diagnose, FindsHiddenDeformableRubber) {
+  std::mt19937_64 rng(3);
+  const double E = 1.5e6 * std::pow(4.0 / 1.5, std::uniform_real_distribution<double>(0, 1)(rng));
+  SyntheticSpec spec;
+  spec.config_toml = rubber_model();
+  spec.rubber = "soft";
+  spec.hidden.numbers = {{"grains.soft.E", E}};
+  spec.noise = 0.002;
+  spec.seed = 3;
+  spec.specimens = 2;
+  SeriesProtocol p = oedometer(0.112, 0.085, 0.05);
+  p.diameter_spread = 0.1;
+  p.soft_fraction = 1.0;
+  spec.series.push_back({"lo", p, log_stresses(40e3, 250e3, 6)});
+  spec.series.push_back({"hi", p, log_stresses(250e3, 800e3, 5)});
+  const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_defo").string();
+  const std::string manifest = write_synthetic_dataset(spec, dir);
+  const std::string model = "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.disk.kn\" = [5e7, 2e9]\n"
+                            "[calibration]\nseries = [\"lo\"]\n[diagnose]\ncandidates = [\"deformable_rubber\", \"wall_friction\"]\n"
+                            "samples = 2\nmax_evaluations = 10\ntest_top = 2\ncompare = \"void_ratio\"\n";
+  const CliResult r = run_diagnosis(dir, manifest, rubber_model(), model);
+  ASSERT_EQ(r.code, 0);
+  expect_found(read_text(dir + "/out/report.json"), "deformable_rubber", "grains.soft.E", E);
+}
+
 }  // namespace
 }  // namespace sg::test
