@@ -417,6 +417,28 @@ TEST(Diagnose, DISABLED_FindsHiddenHertzContacts) {
 // differs between packings more than its time course. At 3 cm/s and a
 // 0.4 s hold (14 evaluations, seed 3, hidden 0.0737): +3.8%, gain 85%, but
 // 420 CPU s; at 10 cm/s the settling swamps the creep (+616%).
+// The truth of the EFG-rubber tests: 2 specimens per series of the
+// oedometer in efg_box, rubber as EFG bodies, `hidden` on.
+SyntheticSpec efg_dataset(const std::string& config, const ParamSet& hidden, double noise, std::uint64_t seed) {
+  SyntheticSpec spec;
+  spec.config_toml = config;
+  spec.rubber = "soft";
+  spec.hidden = hidden;
+  spec.noise = noise;
+  spec.seed = seed;
+  spec.specimens = 2;
+  return spec;
+}
+
+// Their sample: about 24 grains (d = 2 cm, 10% size spread) in a 0.112 m
+// box, loaded at 5 cm/s.
+SeriesProtocol efg_box(double soft_fraction) {
+  SeriesProtocol p = oedometer(0.112, 0.085, 0.05);
+  p.diameter_spread = 0.1;
+  p.soft_fraction = soft_fraction;
+  return p;
+}
+
 std::string soft_model() {
   return "[run]\nmax_time = 3.0\n[grains]\nrigid_shape = \"disk\"\n[grains.soft]\nE = 1e6\nnode_spacing = 0.005\n"
          "damping = 200\nmaxwell_ratio = 0\nmaxwell_time = 0.1\n"
@@ -427,16 +449,10 @@ std::string soft_model() {
 TEST(Diagnose, FindsHiddenRubberViscosityInCreep) {
   std::mt19937_64 rng(3);
   const double tau = 0.03 * std::pow(0.12 / 0.03, std::uniform_real_distribution<double>(0, 1)(rng));
-  SyntheticSpec spec;
-  spec.config_toml = soft_model();
-  spec.rubber = "soft";
-  spec.hidden.numbers = {{"grains.soft.maxwell_ratio", 0.5}, {"grains.soft.maxwell_time", tau}};
-  spec.noise = 0.0005;
-  spec.seed = 3;
-  spec.specimens = 2;
-  SeriesProtocol p = oedometer(0.112, 0.085, 0.05);
-  p.diameter_spread = 0.1;
-  p.soft_fraction = 0.7;
+  ParamSet hidden;
+  hidden.numbers = {{"grains.soft.maxwell_ratio", 0.5}, {"grains.soft.maxwell_time", tau}};
+  SyntheticSpec spec = efg_dataset(soft_model(), hidden, 0.0005, 3);
+  const SeriesProtocol p = efg_box(0.7);
   const std::vector<double> times = {0.02, 0.05, 0.075, 0.1, 0.15, 0.2, 0.25, 0.3};
   spec.series.push_back({"creep40", p, {40e3}, {}, times});
   spec.series.push_back({"creep80", p, {80e3}, {}, times});
@@ -496,16 +512,10 @@ std::string rubber_model() {
 TEST(Diagnose, FindsHiddenDeformableRubber) {
   std::mt19937_64 rng(3);
   const double E = 1.5e6 * std::pow(4.0 / 1.5, std::uniform_real_distribution<double>(0, 1)(rng));
-  SyntheticSpec spec;
-  spec.config_toml = rubber_model();
-  spec.rubber = "soft";
-  spec.hidden.numbers = {{"grains.soft.E", E}};
-  spec.noise = 0.002;
-  spec.seed = 3;
-  spec.specimens = 2;
-  SeriesProtocol p = oedometer(0.112, 0.085, 0.05);
-  p.diameter_spread = 0.1;
-  p.soft_fraction = 1.0;
+  ParamSet hidden;
+  hidden.numbers = {{"grains.soft.E", E}};
+  SyntheticSpec spec = efg_dataset(rubber_model(), hidden, 0.002, 3);
+  const SeriesProtocol p = efg_box(1.0);
   spec.series.push_back({"lo", p, log_stresses(40e3, 250e3, 6)});
   spec.series.push_back({"hi", p, log_stresses(250e3, 800e3, 5)});
   const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_defo").string();
