@@ -22,6 +22,13 @@
 namespace sg::test {
 namespace {
 
+// A hidden magnitude drawn log-uniformly in [lo, hi] (the first draw of
+// std::mt19937_64(seed)).
+double log_uniform(double lo, double hi, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  return lo * std::pow(hi / lo, std::uniform_real_distribution<double>(0, 1)(rng));
+}
+
 // All-disc samples with soft contacts, k_n [Pa/m] (fast, and compressible
 // enough that the mechanisms move e by more than the noise): d = 2 cm, 30%
 // size spread.
@@ -367,8 +374,7 @@ SyntheticSpec stress_range_dataset(const ParamSet& hidden, std::uint64_t seed) {
 }
 
 TEST(Diagnose, DISABLED_FindsHiddenHertzContacts) {
-  std::mt19937_64 rng(5);
-  const double hidden = 1e7 * std::pow(6.0, std::uniform_real_distribution<double>(0, 1)(rng));
+  const double hidden = log_uniform(1e7, 6e7, 5);
   ParamSet h;
   h.strings.push_back({"contact.law", "hertz"});
   h.numbers.push_back({"contact.hertz_depth", 1e-3});
@@ -447,8 +453,7 @@ std::string soft_model() {
 }
 
 TEST(Diagnose, FindsHiddenRubberViscosityInCreep) {
-  std::mt19937_64 rng(3);
-  const double tau = 0.03 * std::pow(0.12 / 0.03, std::uniform_real_distribution<double>(0, 1)(rng));
+  const double tau = log_uniform(0.03, 0.12, 3);
   ParamSet hidden;
   hidden.numbers = {{"grains.soft.maxwell_ratio", 0.5}, {"grains.soft.maxwell_time", tau}};
   SyntheticSpec spec = efg_dataset(soft_model(), hidden, 0.0005, 3);
@@ -510,8 +515,7 @@ std::string rubber_model() {
 }
 
 TEST(Diagnose, FindsHiddenDeformableRubber) {
-  std::mt19937_64 rng(3);
-  const double E = 1.5e6 * std::pow(4.0 / 1.5, std::uniform_real_distribution<double>(0, 1)(rng));
+  const double E = log_uniform(1.5e6, 4e6, 3);
   ParamSet hidden;
   hidden.numbers = {{"grains.soft.E", E}};
   SyntheticSpec spec = efg_dataset(rubber_model(), hidden, 0.002, 3);
