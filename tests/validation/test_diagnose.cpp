@@ -220,6 +220,13 @@ TEST(Diagnose, FindsHiddenWallFriction) {
 // +36.9%). But its held-out gain is 37.3%, short of 50%: K0 RMSE 0.233 ->
 // 0.113, while e's rises 0.0100 -> 0.0122 (dBIC -97.8); wall friction gains
 // 10.5%. 568 simulations, 227 s on 2 cores.
+// With compare = "void_ratio" (session 22, a scratch run, same seed): wall
+// friction is named (gain 27.7%); rolling resistance ranks first (share
+// 0.67) and recovers mu_r 0.2126 (-17%), but its held-out RMSE of e doubles
+// (0.0134 -> 0.0258, while K0 0.260 -> 0.121), gain -24.5%: the level of e in
+// the held-out boxes follows the collapses of their packings, and the
+// two-parameter fit follows those of the calibration packings (its RMSE of e
+// there 0.0024 against the baseline's 0.0103). 512 simulations, 358 s.
 constexpr Design kRough{2e8, 10000, 100000, 0.03, true, 20, 0.02, "\"hw05\", \"hw20\"", 0.5};
 
 TEST(Diagnose, DISABLED_FindsHiddenRollingResistance) {
@@ -530,6 +537,71 @@ TEST(Diagnose, FindsHiddenDeformableRubber) {
   const CliResult r = run_diagnosis(dir, manifest, rubber_model(), model);
   ASSERT_EQ(r.code, 0);
   expect_found(read_text(dir + "/out/report.json"), "deformable_rubber", "grains.soft.E", E);
+}
+
+// The seed 000 story (docs/discrepancy.md, "The seed 000 story"): synthetic
+// "measured" oedometer tests at 0, 20, 40 and 60% rubber by number, made
+// with rubber as EFG Neo-Hookean discs (E 2.5 MPa, nu 0.495) among rigid
+// grains (`rigid`: "polygon", the seed-001 shapes, or "disk"), all contacts
+// stiff (k_n 1e10 Pa/m, mu 0.5); about 32 grains (d = 2 cm, 10% spread) in a
+// 0.13 m box, 5 cm/s, rows at 40-800 kPa, 2 specimens per series, noise
+// 0.002 on e. The baseline is seed 000's model: rigid discs with rolling
+// resistance, the rubber as rigid discs with their own linear contact;
+// contact.disk.kn and contact.rolling_mu free, calibrated on 0% and 20%, 40%
+// and 60% held out. The candidates are the two causes seed 000 guessed
+// (nonlinear contact stiffness, flexible soft grains) and wall friction.
+// Documentation runs, not part of make test (about 10 min each on 2 cores):
+// --gtest_also_run_disabled_tests. Measured (session 22, two at a time):
+//   polygons, seed 3: deformable rubber named, gain 35.2%, E 3.41 MPa (+36%)
+//     (fails the gain and E items: the polygon-rubber packings are 0.04-0.06
+//     denser at 40-60% than disc-rubber ones, which no candidate represents);
+//   discs, seed 3: named, gain 57.2%, E 2.32 MPa (-7.3%), dBIC -14.0: passes;
+//   polygons, seed 5: no discrepancy (extension gain 74%, dBIC +2.2);
+//   discs, seed 5: no discrepancy (gain 46.5%, E +0.1%, dBIC -5.8 of 6);
+//   polygons, seed 5, calibrated at 0-60%: no discrepancy (gain -106%).
+void seed000_story(const std::string& rigid, std::uint64_t seed, const std::string& dir_name,
+                   const std::string& calibration = "\"r00\", \"r20\"") {
+  const double E = 2.5e6;
+  ParamSet hidden;
+  hidden.numbers = {{"grains.soft.E", E}};
+  const std::string truth =
+      "[run]\nmax_time = 3.0\n[grains]\nrigid_shape = \"" + rigid + "\"\n"
+      "[grains.soft]\nE = 2e6\nnode_spacing = 0.005\ndamping = 200\n"
+      "[contact]\nkn = 1e10\nkt = 1e10\nmu = 0.5\ndisk_contact_length = 0.01\n[contact.wall]\nmu = 0.01\n"
+      "[safety]\nmax_depth_fraction = 0.3\n";
+  SyntheticSpec spec = efg_dataset(truth, hidden, 0.002, seed);
+  for (int pct : {0, 20, 40, 60}) {
+    SeriesProtocol p = oedometer(0.13, 0.1, 0.05);
+    p.diameter_spread = 0.1;
+    p.soft_fraction = pct / 100.0;
+    spec.series.push_back({"r" + std::string(pct ? "" : "0") + std::to_string(pct), p, log_stresses(40e3, 800e3, 6)});
+  }
+  const std::string dir = (std::filesystem::temp_directory_path() / dir_name).string();
+  const std::string manifest = write_synthetic_dataset(spec, dir);
+  const std::string base =
+      "[run]\nmax_time = 3.0\n[grains]\nrigid_shape = \"disk\"\n"
+      "[contact]\nkn = 1e10\nkt = 1e10\nmu = 0.5\nrolling_mu = 0.1\ndisk_contact_length = 0.01\n"
+      "[contact.disk]\nkn = 2e8\nkt = 2e8\n[contact.wall]\nmu = 0.01\n[safety]\nmax_depth_fraction = 0.3\n";
+  const std::string model =
+      "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.disk.kn\" = [5e7, 2e9]\n\"contact.rolling_mu\" = [0.0, 0.5]\n"
+      "[calibration]\nseries = [" + calibration + "]\n"
+      "[diagnose]\ncandidates = [\"deformable_rubber\", \"hertz_contact\", \"wall_friction\"]\n"
+      "samples = 2\nmax_evaluations = 16\ntest_top = 3\ncompare = \"void_ratio\"\n";
+  const CliResult r = run_diagnosis(dir, manifest, base, model);
+  ASSERT_EQ(r.code, 0);
+  expect_found(read_text(dir + "/out/report.json"), "deformable_rubber", "grains.soft.E", E);
+}
+
+TEST(Diagnose, DISABLED_Seed000Story) { seed000_story("polygon", 3, "sg_diag_seed000"); }
+
+// The same with rigid discs in the data, so that the baseline's rigid phase
+// is the truth's and only the rubber is misrepresented.
+TEST(Diagnose, DISABLED_Seed000StoryWithDiscGravel) { seed000_story("disk", 3, "sg_diag_seed000_discs"); }
+
+// Seed 000's data with a rubber-rich series in the calibration (0, 20 and
+// 60%; 40% held out), at the data seed where the 0-20% split found nothing.
+TEST(Diagnose, DISABLED_Seed000StoryCalibratedAt0To60) {
+  seed000_story("polygon", 5, "sg_diag_seed000_cal60", "\"r00\", \"r20\", \"r60\"");
 }
 
 }  // namespace
