@@ -551,16 +551,18 @@ TEST(Diagnose, FindsHiddenDeformableRubber) {
 // and 60% held out. The candidates are the two causes seed 000 guessed
 // (nonlinear contact stiffness, flexible soft grains) and wall friction.
 // Documentation runs, not part of make test (about 10 min each on 2 cores):
-// --gtest_also_run_disabled_tests. Measured (session 22, two at a time):
-//   polygons, seed 3: deformable rubber named, gain 35.2%, E 3.41 MPa (+36%)
-//     (fails the gain and E items: the polygon-rubber packings are 0.04-0.06
-//     denser at 40-60% than disc-rubber ones, which no candidate represents);
-//   discs, seed 3: named, gain 57.2%, E 2.32 MPa (-7.3%), dBIC -14.0: passes;
-//   polygons, seed 5: no discrepancy (extension gain 74%, dBIC +2.2);
-//   discs, seed 5: no discrepancy (gain 46.5%, E +0.1%, dBIC -5.8 of 6);
-//   polygons, seed 5, calibrated at 0-60%: no discrepancy (gain -106%).
-void seed000_story(const std::string& rigid, std::uint64_t seed, const std::string& dir_name,
-                   const std::string& calibration = "\"r00\", \"r20\"") {
+// --gtest_also_run_disabled_tests. The baseline config carries the data's
+// EFG numerics (node spacing 5 mm, damping 200) for the deformable-rubber
+// extension, and E = 2 MPa, the guess its simplex starts from. Measured
+// (session 22, four runs side by side, 13-14 min each):
+//   polygons, seed 3: deformable rubber named, gain 81.6%, dBIC -13.6,
+//     E 2.00 MPa (-20%: the guess, not moved by the 0-20% series);
+//   discs, seed 3: named, gain 29.3% (fails the gain item), E 2.00 MPa;
+//   polygons, seed 5: no discrepancy (extension gain 67.9%, dBIC +10.2);
+//   discs, seed 5: no discrepancy (gain 9.2%, dBIC +3.9).
+// Without the [grains.soft] table (default 4 mm, undamped rubber) polygons
+// seed 3 gave 35% and E 3.41 MPa.
+void seed000_story(const std::string& rigid, std::uint64_t seed, const std::string& dir_name) {
   const double E = 2.5e6;
   ParamSet hidden;
   hidden.numbers = {{"grains.soft.E", E}};
@@ -580,11 +582,12 @@ void seed000_story(const std::string& rigid, std::uint64_t seed, const std::stri
   const std::string manifest = write_synthetic_dataset(spec, dir);
   const std::string base =
       "[run]\nmax_time = 3.0\n[grains]\nrigid_shape = \"disk\"\n"
+      "[grains.soft]\nE = 2e6\nnode_spacing = 0.005\ndamping = 200\n"
       "[contact]\nkn = 1e10\nkt = 1e10\nmu = 0.5\nrolling_mu = 0.1\ndisk_contact_length = 0.01\n"
       "[contact.disk]\nkn = 2e8\nkt = 2e8\n[contact.wall]\nmu = 0.01\n[safety]\nmax_depth_fraction = 0.3\n";
   const std::string model =
       "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.disk.kn\" = [5e7, 2e9]\n\"contact.rolling_mu\" = [0.0, 0.5]\n"
-      "[calibration]\nseries = [" + calibration + "]\n"
+      "[calibration]\nseries = [\"r00\", \"r20\"]\n"
       "[diagnose]\ncandidates = [\"deformable_rubber\", \"hertz_contact\", \"wall_friction\"]\n"
       "samples = 2\nmax_evaluations = 16\ntest_top = 3\ncompare = \"void_ratio\"\n";
   const CliResult r = run_diagnosis(dir, manifest, base, model);
@@ -597,12 +600,6 @@ TEST(Diagnose, DISABLED_Seed000Story) { seed000_story("polygon", 3, "sg_diag_see
 // The same with rigid discs in the data, so that the baseline's rigid phase
 // is the truth's and only the rubber is misrepresented.
 TEST(Diagnose, DISABLED_Seed000StoryWithDiscGravel) { seed000_story("disk", 3, "sg_diag_seed000_discs"); }
-
-// Seed 000's data with a rubber-rich series in the calibration (0, 20 and
-// 60%; 40% held out), at the data seed where the 0-20% split found nothing.
-TEST(Diagnose, DISABLED_Seed000StoryCalibratedAt0To60) {
-  seed000_story("polygon", 5, "sg_diag_seed000_cal60", "\"r00\", \"r20\", \"r60\"");
-}
 
 }  // namespace
 }  // namespace sg::test
