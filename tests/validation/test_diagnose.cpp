@@ -562,6 +562,9 @@ TEST(Diagnose, FindsHiddenDeformableRubber) {
 //   discs, seed 5: no discrepancy (gain 9.2%, dBIC +3.9).
 // Without the [grains.soft] table (default 4 mm, undamped rubber) polygons
 // seed 3 gave 35% and E 3.41 MPa.
+// Without the E guess in it (packings then deposited at the default 5 MPa),
+// polygons seed 3: named, gain 76.0%, E 1.63 MPa (-35%, the scan's best
+// quarter point).
 void seed000_story(const std::string& rigid, std::uint64_t seed, const std::string& dir_name) {
   const double E = 2.5e6;
   ParamSet hidden;
