@@ -444,9 +444,9 @@ SyntheticSpec efg_dataset(const std::string& config, const ParamSet& hidden, dou
 }
 
 // Their sample: about 24 grains (d = 2 cm, 10% size spread) in a 0.112 m
-// box, loaded at 5 cm/s.
-SeriesProtocol efg_box(double soft_fraction) {
-  SeriesProtocol p = oedometer(0.112, 0.085, 0.05);
+// box (or width x height [m]), loaded at 5 cm/s.
+SeriesProtocol efg_box(double soft_fraction, double width = 0.112, double height = 0.085) {
+  SeriesProtocol p = oedometer(width, height, 0.05);
   p.diameter_spread = 0.1;
   p.soft_fraction = soft_fraction;
   return p;
@@ -514,10 +514,12 @@ TEST(Diagnose, FindsHiddenRubberViscosityInCreep) {
 // row at 800 kPa, which the disc model cannot reach. Recovered E
 // errs high at seeds 5 and 7: the data's specimens and the model's packings
 // differ in level by about 0.01 of e, which is 15% of E here.
-std::string rubber_model() {
+// extra_contact: more [contact] lines (TOML), e.g. a rolling resistance.
+std::string rubber_model(const std::string& extra_contact = "") {
   return "[run]\nmax_time = 3.0\n[grains]\nrigid_shape = \"disk\"\n[grains.soft]\nE = 2e6\nnode_spacing = 0.005\n"
          "damping = 200\n"
-         "[contact]\nkn = 1e10\nkt = 1e10\nmu = 0.5\ndisk_contact_length = 0.01\n[contact.disk]\nkn = 2e8\nkt = 2e8\n"
+         "[contact]\nkn = 1e10\nkt = 1e10\nmu = 0.5\n" + extra_contact +
+         "disk_contact_length = 0.01\n[contact.disk]\nkn = 2e8\nkt = 2e8\n"
          "[contact.wall]\nmu = 0.01\n[safety]\nmax_depth_fraction = 0.3\n";
 }
 
@@ -575,19 +577,13 @@ void seed000_story(const std::string& rigid, std::uint64_t seed, const std::stri
       "[contact]\nkn = 1e10\nkt = 1e10\nmu = 0.5\ndisk_contact_length = 0.01\n[contact.wall]\nmu = 0.01\n"
       "[safety]\nmax_depth_fraction = 0.3\n";
   SyntheticSpec spec = efg_dataset(truth, hidden, 0.002, seed);
-  for (int pct : {0, 20, 40, 60}) {
-    SeriesProtocol p = oedometer(0.13, 0.1, 0.05);
-    p.diameter_spread = 0.1;
-    p.soft_fraction = pct / 100.0;
-    spec.series.push_back({"r" + std::string(pct ? "" : "0") + std::to_string(pct), p, log_stresses(40e3, 800e3, 6)});
-  }
+  for (int pct : {0, 20, 40, 60})
+    spec.series.push_back({"r" + std::string(pct ? "" : "0") + std::to_string(pct), efg_box(pct / 100.0, 0.13, 0.1),
+                           log_stresses(40e3, 800e3, 6)});
   const std::string dir = (std::filesystem::temp_directory_path() / dir_name).string();
   const std::string manifest = write_synthetic_dataset(spec, dir);
-  const std::string base =
-      "[run]\nmax_time = 3.0\n[grains]\nrigid_shape = \"disk\"\n"
-      "[grains.soft]\nE = 2e6\nnode_spacing = 0.005\ndamping = 200\n"
-      "[contact]\nkn = 1e10\nkt = 1e10\nmu = 0.5\nrolling_mu = 0.1\ndisk_contact_length = 0.01\n"
-      "[contact.disk]\nkn = 2e8\nkt = 2e8\n[contact.wall]\nmu = 0.01\n[safety]\nmax_depth_fraction = 0.3\n";
+  // The deformable-rubber test's baseline, with rolling resistance.
+  const std::string base = rubber_model("rolling_mu = 0.1\n");
   const std::string model =
       "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.disk.kn\" = [5e7, 2e9]\n\"contact.rolling_mu\" = [0.0, 0.5]\n"
       "[calibration]\nseries = [\"r00\", \"r20\"]\n"
