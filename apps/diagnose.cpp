@@ -694,6 +694,8 @@ Diagnosis run_diagnosis(const Dataset& data, const DiagnoseModel& model, const s
       std::snprintf(buf, sizeof buf, "cause: %s (held-out RMSE %.4f -> %.4f, %.0f%% lower; BIC %+.1f)", best->name.c_str(),
                     dg.baseline.rmse_held, best->fit.rmse_held, 100 * best->gain, best->delta_bic);
     dg.verdict = buf;
+  } else if (model.candidates.empty()) {
+    dg.verdict = "baseline only: no candidates listed ([diagnose] candidates = []), so no cause was tested";
   } else {
     dg.verdict = "no discrepancy found: no tested extension lowers the held-out error by " +
                  std::to_string(static_cast<int>(std::lround(100 * model.min_gain))) +

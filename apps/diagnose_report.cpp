@@ -143,6 +143,7 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
        "rows are charged a residual of 0.5 in the fit and left out of the mean and RMSE here.\n\n"
     << "## Candidate causes, ranked by residual signature\n\n"
     << "| mechanism | signature share | tested | held-out RMSE of e | gain | dBIC | parameters |\n|---|---|---|---|---|---|---|\n";
+  if (d.candidates.empty()) o << "| (none listed) | | | | | | |\n";
   for (const CandidateScore& c : d.candidates) {
     o << "| " << c.name << " | " << c.score << " | " << (c.tested ? "yes" : "no") << " | ";
     if (c.tested)

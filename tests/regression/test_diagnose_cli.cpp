@@ -124,6 +124,10 @@ TEST(DiagnoseCli, AStoppedRunIsComparedUpToWhereItStopped) {
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream md(f.out + "/report.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  // No candidates listed: the baseline's fit and misfit alone, and a verdict
+  // that does not claim a search for a cause.
+  EXPECT_NE(text.find("**baseline only: no candidates listed"), std::string::npos) << text;
+  EXPECT_EQ(text.find("no discrepancy found"), std::string::npos) << text;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(text, m, std::regex("\\| a \\| [^|]*\\| [^|]*\\| [^|]*\\| 6 \\(([0-9]) reached\\)"))) << text;
   const int reached = std::stoi(m[1].str());

@@ -278,6 +278,9 @@ std::vector<CurveRow> read_curves(const std::string& path) {
 // is not the branch's error. (A first version with 2 specimens compared e
 // itself against a third of the hysteresis, and failed for that reason:
 // held-out unloading RMSE 0.0145, loading 0.0207, hysteresis 0.0157.)
+// The baseline alone is checked, so no candidate is listed (until session
+// 23 wall friction was tested too, which doubled the simulations and
+// changed nothing checked here).
 TEST(Diagnose, PredictsTheUnloadingBranch) {
   const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_unload").string();
   const Design g = kStiff;
@@ -294,7 +297,7 @@ TEST(Diagnose, PredictsTheUnloadingBranch) {
   std::ostringstream model;
   model << "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [" << g.kn / 4 << ", " << 5 * g.kn
         << "]\n[calibration]\nseries = [\"hw05\"]\n"
-        << "[diagnose]\ncandidates = [\"wall_friction\"]\nsamples = 4\nmax_evaluations = 8\n";
+        << "[diagnose]\ncandidates = []\nsamples = 4\nmax_evaluations = 8\n";
   const CliResult r = run_diagnosis(dir, manifest, disc_model(0.01, g.kn, g.mu), model.str());
   ASSERT_EQ(r.code, 0);
   const std::string report = read_text(dir + "/out/report.json");
