@@ -13,6 +13,19 @@ endif()
 option(SOFTGRAIN_BUILD_TESTS "Build the test suite" ON)
 option(SOFTGRAIN_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
 option(SOFTGRAIN_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; tests/fuzz/run.sh)" OFF)
+option(SOFTGRAIN_PCH "Precompile the heavy third-party headers per target (OFF: check that each file includes what it uses)" ON)
+
+# Eigen/Core is parsed by 124 of the 149 files, toml++ by 43, GoogleTest by
+# every test file; precompiled once per library and test target, the clean
+# build's compile time falls from 574 to 491 CPU s (4 min 58 -> 4 min 20 on
+# 2 cores; docs/performance.md, "make test time"). Not for apps/: CLI11 and
+# OpenCV there cost code generation more than parsing, and its build was
+# slower with them precompiled (134 -> 157 CPU s).
+function(softgrain_pch target)
+  if(SOFTGRAIN_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
 
 # All dependencies are Debian packages (see Makefile: deps).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

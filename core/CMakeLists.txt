@@ -12,6 +12,7 @@ add_library(softgrain_core
   run_output.cpp
   state_hash.cpp step_stability.cpp
 )
+softgrain_pch(softgrain_core <Eigen/Core> <toml++/toml.h> <vector> <string>)
 target_include_directories(softgrain_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(softgrain_core
   PUBLIC softgrain_contact softgrain_meshfree softgrain_geometry

@@ -6,6 +6,7 @@ file(GLOB SOFTGRAIN_REGRESSION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 function(softgrain_test_exe name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE softgrain_core GTest::gtest_main OpenMP::OpenMP_CXX)
+  softgrain_pch(${name} <gtest/gtest.h> <Eigen/Core> <toml++/toml.h>)
   target_compile_definitions(${name} PRIVATE SOFTGRAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              SOFTGRAIN_BINARY="$<TARGET_FILE:softgrain>")
   # One OpenMP thread per test process: ctest runs tests side by side, and

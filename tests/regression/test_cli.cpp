@@ -39,7 +39,8 @@ void expect_error(const std::string& body, const std::string& fragment, int line
   fs::remove_all(out);
   const Result r = run("deposit " + cfg + " -o " + out + " -q");
   EXPECT_EQ(r.code, 2) << r.out;
-  const std::string prefix = "error: " + cfg + (line > 0 ? ":" + std::to_string(line) : "");
+  std::string prefix = "error: " + cfg;
+  if (line > 0) prefix += ':' + std::to_string(line);
   EXPECT_EQ(r.out.rfind(prefix, 0), 0u) << r.out;
   EXPECT_NE(r.out.find(fragment), std::string::npos) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
