@@ -341,35 +341,26 @@ TEST(Diagnose, PredictsTheUnloadingBranch) {
 // law in place of the linear one (apps/diagnose_model.cpp): only
 // k_n / sqrt(d_ref) is identifiable.
 //
-// DISABLED (session 17): it fails at every seed tried since the generator
-// states the height of its specimens' solids (before, its specimens held up
-// to 6% more or fewer grains than the model's samples; session 9 passed at
-// seed 5 with gain 76% and k_n +11.8%, a pass the mismatch helped):
-//   seed 5, hidden 3.34e7: no discrepancy; Hertz gains 31% (dBIC -5.1, k_n 3.26e7);
-//   seed 3, hidden 2.72e7: no discrepancy; Hertz gains -1% (k_n 1.03e7): the
-//     calibration SSE is flat, 0.0034-0.0049, over k_n 8e6-2.2e7;
-//   seed 7, hidden 3.86e7: no discrepancy; Hertz gains 38.5%;
-//   seed 5, 8 specimens and samples = 8: Hertz named, gain 61.5%, dBIC
-//     -23.2, k_n 3.086e7 (-7.6%), but wall friction (52.6%) and rolling
-//     (54.7%) pass the gain too; 1384 simulations, 330 s.
-// Measured with plain oedometer runs (tests/bench/effect_size/
-// hertz_linear.sh, eight packings): the best linear fit to the calibration
-// ranges (k_n 3.5e7) misses 2-20 kPa by 0.020 RMS, two standard errors of
-// an eight-packing mean; but the calibration SSE is not monotone in k_n
-// (1.29e-3, 2.63e-3, 2.15e-3 at 3.5e7, 4e7, 4.5e7), and at 4.5e7 the linear
-// law fits 2-20 kPa within 0.004: the objective's roughness is as large as
-// the Hertz signal. Not the sample's weight: a tenth of the density gives
-// the same scatter. A stiffer variant (k_n and stresses x 10, 3 cm/s, seed
-// 5) names wall friction, and Hertz gains -88%. Held out at 5-50 kPa with 8
-// specimens and samples = 8: seed 5 names Hertz (76%, k_n -7.6%), seed 7
-// names wall friction (87%; Hertz 53%, k_n +30.5%), and seed 3's softer
-// truth reaches e <= 0 below 50 kPa (docs/discrepancy.md). With an unloading
-// branch in every series (session 18: unloading_stresses of each loading
-// range, since unloading is the contact law without the rearrangement), seed
-// 5 names wall friction (gain 26.9%), and Hertz gains 24.6% (k_n 3.145e7,
-// -5.8%): the Hertz fit near the truth still misses the held-out 2-20 kPa
-// series by 0.029 RMS (four packings against four specimens), against the
-// linear baseline's 0.039 (700 simulations, 469 s beside two depositions).
+// compare = "void_ratio" (session 23): the model must match e itself,
+// first rows included, which compare = "change" anchors away; each
+// series' compression from its deposited state to its first stress then
+// counts, and the two laws differ there as well as in the curve's shape.
+// Measured (580
+// simulations with all three candidates tested, 2 min alone on 2 cores):
+//   seed 5 (the test's, since session 9), hidden 3.34e7: Hertz named, gain
+//     56.6%, dBIC -21.2, k_n 2.701e7 (-19.1%); wall friction -4.1%, rolling 0;
+//   seed 3, hidden 2.72e7: named, gain 69.8%, dBIC -12.0, k_n -9.4%;
+//   seed 7, hidden 3.86e7: named, dBIC -21.8, k_n -20.7%, but gain 44.9%,
+//     under the test's 50%.
+// Rolling resistance ranks last at all three seeds (signature share
+// 0.003-0.009) and gains nothing, so the test tries the top two only.
+// Before, with compare = "change" (disabled in sessions 17-22), it failed
+// at every seed tried: seed 5 no discrepancy (Hertz gain 31%), seed 3 -1%
+// (the calibration SSE flat over k_n 8e6-2.2e7), seed 7 38.5%. The
+// roughness of the DEM objective is as large as the Hertz signal in the
+// curves' shape (tests/bench/effect_size/hertz_linear.sh: the best linear
+// fit misses 2-20 kPa by 0.020 RMS, two standard errors of an
+// eight-packing mean, and at k_n 4.5e7 it fits them within 0.004).
 SyntheticSpec stress_range_dataset(const ParamSet& hidden, std::uint64_t seed) {
   SyntheticSpec spec;
   spec.config_toml = disc_model(0.01);
@@ -383,7 +374,7 @@ SyntheticSpec stress_range_dataset(const ParamSet& hidden, std::uint64_t seed) {
   return spec;
 }
 
-TEST(Diagnose, DISABLED_FindsHiddenHertzContacts) {
+TEST(Diagnose, FindsHiddenHertzContacts) {
   const double hidden = log_uniform(1e7, 6e7, 5);
   ParamSet h;
   h.strings.push_back({"contact.law", "hertz"});
@@ -395,7 +386,7 @@ TEST(Diagnose, DISABLED_FindsHiddenHertzContacts) {
                                     "[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [5e6, 1e8]\n"
                                     "[calibration]\nseries = [\"lo\", \"mid\"]\n"
                                     "[diagnose]\ncandidates = [\"wall_friction\", \"rolling_resistance\", \"hertz_contact\"]\n"
-                                    "samples = 4\nmax_evaluations = 20\ntest_top = 3\n");
+                                    "samples = 4\nmax_evaluations = 20\ntest_top = 2\ncompare = \"void_ratio\"\n");
   ASSERT_EQ(r.code, 0);
   expect_found(read_text(dir + "/out/report.json"), "hertz_contact", "contact.kn", hidden);
 }
