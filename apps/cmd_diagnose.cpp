@@ -42,6 +42,7 @@ int run_diagnose() {
   if (args.jobs >= 0) model.jobs = args.jobs;
   if (args.check) {
     check_diagnosis_inputs(data, model);
+    input_warnings(model);
     std::printf("diagnose --check: %zu series, %zu for calibration; inputs are valid\n", data.series.size(),
                 model.calibration.size());
     return 0;

@@ -540,6 +540,22 @@ double base_value(const ModelSpec& m, const FreeParam& p) {
   return n.is_number() ? n.value<double>().value() : p.lo;
 }
 
+// The deformable-rubber extension's rubber takes its numerics from the
+// baseline config's [grains.soft]; where that leaves them at the defaults
+// (undamped, 4 mm nodes, E 5 MPa for its packings), the extension models a
+// different rubber than the data's simulations may have had: in session 22
+// an undamped default rubber settled differently and its level offset of
+// 0.04-0.05 in e looked like a wrong rigid shape (docs/discrepancy.md).
+std::string deformable_rubber_warning(const ModelSpec& m) {
+  if (m.rubber == "soft") return "";  // the candidate is not tested then
+  std::string missing;
+  for (const char* k : {"E", "node_spacing", "damping"})
+    if (!m.base.at_path(std::string("grains.soft.") + k)) missing += std::string(missing.empty() ? "" : ", ") + k;
+  if (missing.empty()) return "";
+  return m.base_path + ": grains.soft: " + missing + " not set, so the deformable_rubber extension's rubber takes the "
+         "defaults; state them as the rubber (or the data's simulations) had them";
+}
+
 std::vector<const Series*> pick(const Dataset& d, const std::vector<std::string>& names) {
   std::vector<const Series*> s;
   for (const std::string& n : names) s.push_back(d.find(n));
@@ -604,11 +620,21 @@ void check_diagnosis_inputs(const Dataset& data, const DiagnoseModel& model) {
   for (const Series& s : data.series) series_deposition(model.spec, p, s, 1);
 }
 
+std::vector<std::string> input_warnings(const DiagnoseModel& model) {
+  std::vector<std::string> w;
+  const auto& c = model.candidates;
+  if (std::find(c.begin(), c.end(), "deformable_rubber") != c.end())
+    if (std::string s = deformable_rubber_warning(model.spec); !s.empty()) w.push_back(s);
+  for (const std::string& s : w) std::fprintf(stderr, "warning: %s\n", s.c_str());
+  return w;
+}
+
 Diagnosis run_diagnosis(const Dataset& data, const DiagnoseModel& model, const std::string& out, bool quiet) {
   const auto t0 = std::chrono::steady_clock::now();
   Diagnosis dg;
   dg.dataset = data.source, dg.model = model.source, dg.synthetic = data.synthetic;
   check_diagnosis_inputs(data, model);
+  dg.warnings = input_warnings(model);
   dg.calibration = model.calibration;
   for (const Series& s : data.series)
     if (std::find(model.calibration.begin(), model.calibration.end(), s.name) == model.calibration.end())

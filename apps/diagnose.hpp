@@ -65,6 +65,7 @@ struct Diagnosis {
   std::vector<CandidateScore> candidates;  // ranked by score
   std::string named;                       // mechanism named as the cause; empty: no discrepancy found
   std::string verdict;                     // one sentence
+  std::vector<std::string> warnings;       // about the inputs; on stderr and in the report
   int simulations = 0;
   double wall_seconds = 0;
 };
@@ -73,6 +74,11 @@ struct Diagnosis {
 // the split, the protocols, and every series' config with the baseline's
 // free parameters set (InputError).
 void check_diagnosis_inputs(const Dataset& data, const DiagnoseModel& model);
+
+// What is valid but likely not meant (a deformable_rubber candidate whose
+// rubber takes the default EFG numerics): printed on stderr as
+// "warning: ..." lines, and returned for the report.
+std::vector<std::string> input_warnings(const DiagnoseModel& model);
 
 Diagnosis run_diagnosis(const Dataset& data, const DiagnoseModel& model, const std::string& out_dir, bool quiet);
 

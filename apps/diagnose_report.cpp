@@ -83,7 +83,9 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
   o.precision(4);
   o << "# softgrain diagnose\n\n"
     << "Dataset `" << d.dataset << "`" << (d.synthetic ? " (synthetic: made by a model, not measured)" : "")
-    << ", baseline `" << d.model << "`.\n\n**" << d.verdict << "**\n\n"
+    << ", baseline `" << d.model << "`.\n\n**" << d.verdict << "**\n\n";
+  for (const std::string& w : d.warnings) o << "Warning: " << w << ".\n\n";
+  o
     << "Calibration series: " ;
   for (const std::string& s : d.calibration) o << '`' << s << "` ";
   o << "\nHeld-out series: ";
@@ -174,7 +176,7 @@ Json report_json(const Diagnosis& d) {
   }
   Json j;
   j.str("command", "diagnose").str("dataset", d.dataset).str("model", d.model).boolean("synthetic", d.synthetic)
-      .str("named_cause", d.named).str("verdict", d.verdict).obj("baseline", fit_json(d.baseline)).obj("candidates", cands)
+      .str("named_cause", d.named).str("verdict", d.verdict).strings("warnings", d.warnings).obj("baseline", fit_json(d.baseline)).obj("candidates", cands)
       .integer("simulations", d.simulations).num("wall_seconds", d.wall_seconds);
   const Fit* f = named_fit(d);
   if (f) j.obj("extended", fit_json(*f));

@@ -114,6 +114,13 @@ Json& Json::array(const std::string& k, const std::vector<double>& v) {
   return *this;
 }
 
+Json& Json::strings(const std::string& k, const std::vector<std::string>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_quote(v[i]);
+  items_.emplace_back(k, s + "]");
+  return *this;
+}
+
 std::string Json::dump(int indent) const {
   const std::string pad(indent + 2, ' ');
   std::string s = "{\n";

@@ -49,6 +49,7 @@ class Json {
   Json& str(const std::string& key, const std::string& v);
   Json& obj(const std::string& key, const Json& v);
   Json& array(const std::string& key, const std::vector<double>& v);
+  Json& strings(const std::string& key, const std::vector<std::string>& v);
   std::string dump(int indent = 0) const;
 
  private:

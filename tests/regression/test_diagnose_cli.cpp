@@ -106,6 +106,24 @@ TEST(DiagnoseCli, ExampleDatasetAndModelPassTheCheck) {
   EXPECT_NE(bad.out.find("a.csv:3: void_ratio: NaN"), std::string::npos) << bad.out;
 }
 
+// The deformable-rubber extension takes its rubber's EFG numerics from the
+// baseline config; left at the defaults they are likely not the data's
+// (session 22: an undamped default rubber mimicked a wrong rigid shape), so
+// the diagnosis warns, on --check too, and stays valid (exit 0).
+TEST(DiagnoseCli, DeformableRubberOnDefaultNumericsIsWarned) {
+  const std::string d = "sg_diagnose_cli_warn";
+  const Files f = setup(std::string(kModel) + "[diagnose]\ncandidates = [\"deformable_rubber\"]\n", kCsv, d);
+  const CliResult r = run_cli("diagnose " + f.manifest + " --model " + f.model + " --check");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: " + temp_file(d, "base.toml") + ": grains.soft: E, node_spacing, damping not set"),
+            std::string::npos)
+      << r.out;
+  write_temp_file(d, "base.toml", "[grains]\nrigid_shape = \"disk\"\n[grains.soft]\nE = 2e6\nnode_spacing = 0.005\ndamping = 200\n");
+  const CliResult stated = run_cli("diagnose " + f.manifest + " --model " + f.model + " --check");
+  EXPECT_EQ(stated.code, 0) << stated.out;
+  EXPECT_EQ(stated.out.find("warning"), std::string::npos) << stated.out;
+}
+
 // A model too soft for the measured stresses: its runs stop at the
 // penetration bound (exit 3) part way up. The curve each wrote up to the
 // stop is compared; the rows beyond are charged 0.5 (docs/discrepancy.md),
