@@ -3,7 +3,6 @@
 add_library(softgrain_meshfree node_cloud.cpp integration_cells.cpp mls.cpp neo_hookean.cpp efg_forces.cpp soft_body.cpp soft_kernel.cpp maxwell.cpp
             static_solver.cpp soft_fields.cpp)
 target_include_directories(softgrain_meshfree PUBLIC ${PROJECT_SOURCE_DIR})
-softgrain_pch(softgrain_meshfree <Eigen/Core> <vector>)
 target_link_libraries(softgrain_meshfree PUBLIC softgrain_geometry SuiteSparse::CHOLMOD PRIVATE softgrain_warnings)
 # The kernel's lanes must give the bits of a single body in every build of it
 # (soft_kernel.hpp): no fused multiply-adds.
