@@ -20,10 +20,12 @@ option(SOFTGRAIN_PCH "Precompile the heavy third-party headers per target (OFF: 
 # build's compile time falls from 574 to 491 CPU s (4 min 58 -> 4 min 20 on
 # 2 cores; docs/performance.md, "make test time"). Not for apps/: CLI11 and
 # OpenCV there cost code generation more than parsing, and its build was
-# slower with them precompiled (134 -> 157 CPU s). Not for meshfree/: with
-# Eigen/Core precompiled there the padded EFG kernel batch no longer matched
-# the lone body bit for bit (SoftWorld.PaddedBatchLanesFollowTheLoneBodyBitForBit;
-# cause not found yet), for a saving of 6 CPU s.
+# slower with them precompiled (134 -> 157 CPU s). Not for meshfree/: its
+# soft_kernel.cpp is built with -ffp-contract=off, and with a precompiled
+# header GCC 12 built the target_clones (avx512f, avx2) of its batch kernel
+# without it (66 FMAs where there were none), so the batch no longer matched
+# the lone body bit for bit (SoftKernel.BatchEqualsSingleBodiesBitForBit).
+# A file with its own compile options must not take a target's PCH.
 function(softgrain_pch target)
   if(SOFTGRAIN_PCH)
     target_precompile_headers(${target} PRIVATE ${ARGN})
