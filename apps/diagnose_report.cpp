@@ -85,8 +85,7 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
     << "Dataset `" << d.dataset << "`" << (d.synthetic ? " (synthetic: made by a model, not measured)" : "")
     << ", baseline `" << d.model << "`.\n\n**" << d.verdict << "**\n\n";
   for (const std::string& w : d.warnings) o << "Warning: " << w << ".\n\n";
-  o
-    << "Calibration series: " ;
+  o << "Calibration series: ";
   for (const std::string& s : d.calibration) o << '`' << s << "` ";
   o << "\nHeld-out series: ";
   for (const std::string& s : d.held_out) o << '`' << s << "` ";
