@@ -1,6 +1,7 @@
 #include "core/world.hpp"
 
 #include "core/servo.hpp"
+#include "core/team.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -260,9 +261,8 @@ void World::update_contours() {
   update_soft_contours();
   // Bodies are independent: each writes its own nodes, box and flags.
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(bodies_.size());
-#pragma omp parallel for schedule(static) if (n > 64)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (soft_of_[i] >= 0) continue;
+  auto contour = [this](std::ptrdiff_t i) {
+    if (soft_of_[i] >= 0) return;
     const RigidShape& s = shapes_[bodies_.shape[i]];
     node_x_[i] = bodies_.x[i];  // the pose the nodes are placed at, now or on demand
     node_theta_[i] = bodies_.theta[i];
@@ -270,9 +270,15 @@ void World::update_contours() {
       boxes_[i] = {bodies_.x[i].array() - s.disk_radius, bodies_.x[i].array() + s.disk_radius};
       if (disk_nodes_needed_[i]) place_nodes(static_cast<int>(i));
       else nodes_stale_[i] = 1;
-      continue;
+      return;
     }
     boxes_[i] = place_nodes(static_cast<int>(i));
+  };
+  if (team_worthwhile(n > 64)) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) contour(i);
+  } else {
+    for (std::ptrdiff_t i = 0; i < n; ++i) contour(i);
   }
 }
 
@@ -418,13 +424,19 @@ void World::narrow_phase(bool with_forces) {
   // found, by the same thread while they are in its cache (contact_forces,
   // first sweep); read by another core they cost more than the law itself.
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(pairs_.size());
-#pragma omp parallel for schedule(dynamic, 32) reduction(max : max_depth) reduction(+ : points, contacts)
-  for (std::ptrdiff_t k = 0; k < n; ++k) {
+  // The accumulators are arguments: in a team they are each thread's copies.
+  auto pair = [&](std::ptrdiff_t k, double& deepest, int& pts, int& touching) {
     PairState& p = pairs_[k];
-    if (collide_pair(p, ns)) ++contacts;
-    points += static_cast<int>(p.points.size());
-    for (const ContactPoint& c : p.points) max_depth = std::max(max_depth, c.depth);
+    if (collide_pair(p, ns)) ++touching;
+    pts += static_cast<int>(p.points.size());
+    for (const ContactPoint& c : p.points) deepest = std::max(deepest, c.depth);
     if (with_forces) pair_contact_forces(p);
+  };
+  if (team_worthwhile(true)) {
+#pragma omp parallel for schedule(dynamic, 32) reduction(max : max_depth) reduction(+ : points, contacts)
+    for (std::ptrdiff_t k = 0; k < n; ++k) pair(k, max_depth, points, contacts);
+  } else {
+    for (std::ptrdiff_t k = 0; k < n; ++k) pair(k, max_depth, points, contacts);
   }
   stats_.max_depth = max_depth;
   // The Hertz tangent grows with depth: the stable step holds only down to

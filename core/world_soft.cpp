@@ -17,6 +17,7 @@
 // mass: a dashpot tuned to the whole grain would act on boundary points that
 // weigh a few grams per metre, overdamp them and go unstable at the stable
 // step. The damping ratio then means the ratio of the local contact mode.
+#include "core/team.hpp"
 #include "core/world.hpp"
 
 #include <algorithm>
@@ -80,8 +81,7 @@ int World::add_soft_body(int shape, int material, Vec2 x, double theta) {
 // Bodies are independent (each writes its own ring, box and query).
 void World::update_soft_contours() {
   const std::ptrdiff_t ns = static_cast<std::ptrdiff_t>(soft_.size());
-#pragma omp parallel for schedule(static) if (ns > 8)
-  for (std::ptrdiff_t k = 0; k < ns; ++k) {
+  auto contour = [this](std::ptrdiff_t k) {
     const int i = soft_.body[k];
     const SoftShape& sh = soft_shapes_[soft_.shape[k]];
     const int n0 = soft_.node_start[k];
@@ -95,6 +95,12 @@ void World::update_soft_contours() {
     boxes_[i] = {lo, hi};
     if (soft_query_needed_[k]) build_soft_query(static_cast<int>(k));
     else soft_query_stale_[k] = 1;
+  };
+  if (team_worthwhile(ns > 8)) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t k = 0; k < ns; ++k) contour(k);
+  } else {
+    for (std::ptrdiff_t k = 0; k < ns; ++k) contour(k);
   }
 }
 
@@ -198,15 +204,14 @@ void World::soft_internal_forces() {
   }
   const std::vector<SoftBatch>& batches = soft_batches_;
   const int nb = static_cast<int>(batches.size());
-#pragma omp parallel for schedule(dynamic, 1) if (nb > 1)
-  for (int t = 0; t < nb; ++t) {
+  auto batch = [&](int t) {
     const SoftBatch& b = batches[t];
     try {
       soft_batch_forces(b);
     } catch (const mf::InvertedPoint& e) {
       const int k = b.k[e.lane < b.lanes ? e.lane : 0];  // a padding lane copies lane 0
       errors[k] = "soft body " + std::to_string(soft_.body[k]) + ", step " + std::to_string(step_) + ": " + e.what();
-      continue;
+      return;
     }
     for (int l = 0; l < b.lanes; ++l) {
       const int k = b.k[l], i = soft_.body[k], n0 = soft_.node_start[k];
@@ -214,6 +219,12 @@ void World::soft_internal_forces() {
       for (int j = 0; j < soft_.node_start[k + 1] - n0; ++j) f[j] = -f[j];
       soft_model(i).spread_ring_forces(&node_f_[node_start_[i]], f);
     }
+  };
+  if (team_worthwhile(nb > 1)) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int t = 0; t < nb; ++t) batch(t);
+  } else {
+    for (int t = 0; t < nb; ++t) batch(t);
   }
   double elastic = 0, branch = 0;
   for (int k = 0; k < ns; ++k) {
