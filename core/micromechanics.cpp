@@ -287,6 +287,13 @@ std::string micro_csv_header() {
          "spin_soft_rad_per_s,soft_area_change,soft_aspect_ratio";
 }
 
+std::string micro_csv_blank() {
+  std::string row;
+  for (char ch : micro_csv_header())
+    if (ch == ',') row += ",nan";
+  return row;
+}
+
 std::string micro_csv_row(const Micromechanics& m) {
   const CoordinationStats& c = m.coordination;
   std::ostringstream o;

@@ -155,5 +155,6 @@ Micromechanics micromechanics(const ContactNetwork& n, double pdf_bin = 0.1);
 // timeseries.csv: the columns appended by the run loops (same order as the row).
 std::string micro_csv_header();  // starts with ','
 std::string micro_csv_row(const Micromechanics& m);
+std::string micro_csv_blank();  // the same columns, NaN
 
 }  // namespace sg

@@ -125,8 +125,9 @@ Box find_box(const World& w) {
   return b;
 }
 
+// structure: the hull and window e, relative density and Z too (else NaN).
 OedometerRecord measure(const World& w, const Box& box, const OedometerConfig& c, double h0, double d,
-                        double rho) {
+                        double rho, bool structure = true) {
   OedometerRecord r;
   r.time = w.time();
   r.piston_y = w.walls()[box.lid].a.y();
@@ -142,13 +143,16 @@ OedometerRecord measure(const World& w, const Box& box, const OedometerConfig& c
   // Relative density on the measure e_min and e_max were taken with (the
   // depositions of a sweep): the box of a small sample counts the wall gaps
   // as voids (box e above hull e by 0.05-0.2 at 30-60 grains).
-  const VoidRatio vr = void_ratio(w, d);
-  r.void_ratio_hull = vr.hull;
-  r.void_ratio_window = vr.window;
-  const double e_rd = c.measure == "window" ? vr.window : vr.hull;
-  r.relative_density = c.e_max > c.e_min ? (c.e_max - e_rd) / (c.e_max - c.e_min)
-                                          : std::numeric_limits<double>::quiet_NaN();
-  r.z = coordination(w).z;
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  r.void_ratio_hull = r.void_ratio_window = r.relative_density = r.z = nan;
+  if (structure || c.e_max > c.e_min) {  // the relative-density stop needs it on every row
+    const VoidRatio vr = void_ratio(w, d);
+    r.void_ratio_hull = vr.hull;
+    r.void_ratio_window = vr.window;
+    const double e_rd = c.measure == "window" ? vr.window : vr.hull;
+    r.relative_density = c.e_max > c.e_min ? (c.e_max - e_rd) / (c.e_max - c.e_min) : nan;
+  }
+  if (structure) r.z = coordination(w).z;
   r.max_depth = w.stats().max_depth;
   // Inertial number I = (shear rate) d sqrt(rho / sigma_v), shear rate = v / H.
   r.inertial = r.sigma_v > 0 ? std::abs(w.walls()[box.lid].velocity.y()) / r.height * d * std::sqrt(rho / r.sigma_v) : 0;
@@ -456,14 +460,21 @@ std::string save_checkpoint(const Session& s, Progress p) {
 void record(const Session& s, Progress& pr) {
   StageTimer rec(s.w.profile(), Stage::record);
   OedometerResult& r = pr.r;
-  OedometerRecord q = measure(s.w, s.box, s.c, pr.h0, s.pk.diameter, s.pk.density);
+  const double d = s.pk.diameter, rho = s.pk.density;
+  OedometerRecord q = measure(s.w, s.box, s.c, pr.h0, d, rho, s.c.structure_rows || r.records.empty());
   q.branch = pr.path.branch;
   if (pr.path.branch != OedometerBranch::hold) r.stop_reason = stop_reason(s.c, q);
   // No row after this one: the next is due at or after max_time.
   const bool last = !r.stop_reason.empty() || pr.next_out >= s.c.max_time;
+  const bool structure = s.c.structure_rows || r.records.empty() || last;
+  if (structure && std::isnan(q.z)) {  // the last row of a lean series: measured in full
+    const OedometerRecord full = measure(s.w, s.box, s.c, pr.h0, d, rho);
+    q.void_ratio_hull = full.void_ratio_hull, q.void_ratio_window = full.void_ratio_window;
+    q.relative_density = full.relative_density, q.z = full.z;
+  }
   if (r.records.empty() || last) add_permeability(s.w, s.c, q);
   r.records.push_back(q);
-  pr.series += csv_row(q, s.w.energy(), micro_csv_row(micromechanics(contact_network(s.w))));
+  pr.series += csv_row(q, s.w.energy(), structure ? micro_csv_row(micromechanics(contact_network(s.w))) : micro_csv_blank());
 }
 
 void print_progress(const Session& s, const OedometerRecord& q, double& last) {

@@ -38,6 +38,11 @@ struct OedometerConfig {
   // the last row's state, at this resolution [px per d50]; 0: off.
   double permeability_px_per_d50 = 50;
   double permeability_grain_scale = 0.8;  // [-] grains shrunk for the flow (2D sections close at contacts)
+  // false: rows other than the first and the last leave the structure columns
+  // (hull and window e, Z and the micromechanics) NaN, the relative density
+  // too unless a stop needs it. Not a TOML key: a diagnosis sets it, as it
+  // reads only e, sigma_v and sigma_h (a tenth of a 150-disc run's time).
+  bool structure_rows = true;
   // [index]: the compaction-index fit range of sigma_v [Pa]; 0: from 1/100 of the final
   // stress to the final stress (two decades ending at the end of the run)
   double index_stress_min = 0, index_stress_max = 0;

@@ -80,9 +80,11 @@ OedometerConfig series_oedometer(const Series& s, const DepositionConfig& dep) {
   }
   // A diagnosis reads only the e(sigma_v) curve of timeseries.csv: the
   // pore-network permeability of the first and last rows (a fifth of a
-  // 100-disc run's wall time) and the interval checkpoints are not needed.
+  // 100-disc run's wall time), the interval checkpoints and the structure
+  // columns of the rows between (hull e, Z, micromechanics) are not needed.
   c.permeability_px_per_d50 = 0;
   c.checkpoint_interval = 0;
+  c.structure_rows = false;
   return c;
 }
 
