@@ -102,6 +102,7 @@ struct Design {
   double k0_noise = -1;                         // [-] noise on the measured K0; < 0: no sigma_h in the data
   const char* calibration = "\"hw05\", \"hw30\"";  // the others are held out
   double mu = 0.1;                              // [-] grain-grain friction
+  double square = 0.16;                         // [m] side of the H/W 1 box
 };
 // The null and wall-friction tests' (session 15): stiff contacts,
 // 10-100 kPa, K0 measured, calibration on H/W 0.5 and 2. (Sessions 9-14 ran
@@ -122,7 +123,7 @@ SyntheticSpec aspect_ratio_dataset(const ParamSet& hidden, std::uint64_t seed, c
   // H/W = 0.5, 1 and 3 (and 2) at 64-150 grains; the calibration split is
   // in diagnose() below.
   spec.series.push_back({"hw05", oedometer(0.32, 0.16, g.speed), log_stresses(g.lo, g.hi, 9)});
-  spec.series.push_back({"hw10", oedometer(0.16, 0.16, g.speed), log_stresses(g.lo, g.hi, 9)});
+  spec.series.push_back({"hw10", oedometer(g.square, g.square, g.speed), log_stresses(g.lo, g.hi, 9)});
   spec.series.push_back({"hw30", oedometer(0.14, 0.42, g.speed), log_stresses(g.lo, g.hi, 9)});
   if (g.with_hw20) spec.series.push_back({"hw20", oedometer(0.14, 0.28, g.speed), log_stresses(g.lo, g.hi, 9)});
   return spec;
@@ -183,7 +184,7 @@ TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
 // H/W 3 box is 0.55, 0.52, 0.50, 0.50, 0.49 at mu_w 0.2 ... 0.6, against a
 // standard error of 0.035 for a four-packing mean, so over the draw range
 // the data bound mu_w from below rather than fix it (docs/discrepancy.md).
-// Rough grains (kRough) keep K0 responding, but there the gain item fails
+// Rough grains (kRough, then with the 0.16 m H/W 1 box) keep K0 responding, but there the gain item fails
 // (27-37% at seeds 7, 3, 5).
 // One hidden mechanism (parameter `key` drawn uniformly in [lo, hi] with
 // `seed`, which also seeds the data) in the aspect-ratio design `g`,
@@ -213,23 +214,29 @@ TEST(Diagnose, FindsHiddenWallFriction) {
 // with mu_r 0, 0.1, 0.25, 0.5: 0.51, 0.42, 0.35, 0.31 at H/W 1 and 0.52,
 // 0.40, 0.33, 0.31 at H/W 3 (std 0.03-0.07), while e(10 kPa) - e(100 kPa)
 // moves by 0.015 at most.
-// DISABLED: the gain item fails. Measured (session 17, hidden mu_r
-// 0.2556): rolling resistance ranks first (share 0.464) and is named, and
-// recovers mu_r 0.2637 (+3.2%; session 15, when the data's specimens held
-// about 6% more grains than the model's samples of the same stated height:
-// +36.9%). But its held-out gain is 37.3%, short of 50%: K0 RMSE 0.233 ->
-// 0.113, while e's rises 0.0100 -> 0.0122 (dBIC -97.8); wall friction gains
-// 10.5%. 568 simulations, 227 s on 2 cores.
-// With compare = "void_ratio" (session 22, a scratch run, same seed): wall
-// friction is named (gain 27.7%); rolling resistance ranks first (share
-// 0.67) and recovers mu_r 0.2126 (-17%), but its held-out RMSE of e doubles
-// (0.0134 -> 0.0258, while K0 0.260 -> 0.121), gain -24.5%: the level of e in
-// the held-out boxes follows the collapses of their packings, and the
-// two-parameter fit follows those of the calibration packings (its RMSE of e
-// there 0.0024 against the baseline's 0.0103). 512 simulations, 358 s.
-constexpr Design kRough{2e8, 10000, 100000, 0.03, true, 20, 0.02, "\"hw05\", \"hw20\"", 0.5};
+// The H/W 1 box is 0.24 m wide (about 145 discs), not the wall test's
+// 0.16 m (63): with 63 discs K0 at 100 kPa scattered by 0.11 between
+// packings (0.33-0.59; 0.02-0.06 in the three larger boxes), so the
+// held-out error of the right model stayed at the packing scatter (K0 RMSE
+// 0.113, e 0.0122) and the gain was 37.3% (sessions 17-23, when the test
+// was disabled). The calibration boxes are the same, so the fits are too.
+// Measured (session 24): seed 9 (the test's since session 15), hidden mu_r
+// 0.2556: rolling resistance named (share 0.462), recovered 0.2637 (+3.2%),
+// held-out gain 66.0% (K0 RMSE 0.186 -> 0.050, e 0.0066 -> 0.0049), dBIC
+// -97.8; wall friction gains 30.2%. 528 simulations, 202 s on 2 cores.
+// Scratch runs of the same design: the cause is named at every seed, the
+// parameter item holds at two of four:
+//   seed 3, hidden 0.2676: gain 69.1%, recovered 0.2549 (-4.8%);
+//   seed 5, hidden 0.3019: gain 63.5%, recovered 0.4407 (+46%);
+//   seed 7, hidden 0.3263: gain 66.6%, recovered 0.2028 (-37.9%).
+// Above mu_r 0.3 K0 hardly responds (0.35 at 0.25, 0.31 at 0.5), so there
+// the data bound mu_r rather than fix it, as for wall friction above.
+// With compare = "void_ratio" (session 22, a scratch run of the 0.16 m
+// design, seed 9): wall friction is named (gain 27.7%); the level of e in
+// the held-out boxes follows the collapses of their packings.
+constexpr Design kRough{2e8, 10000, 100000, 0.03, true, 20, 0.02, "\"hw05\", \"hw20\"", 0.5, 0.24};
 
-TEST(Diagnose, DISABLED_FindsHiddenRollingResistance) {
+TEST(Diagnose, FindsHiddenRollingResistance) {
   expect_aspect_ratio_diagnosis_finds("rolling_resistance", "contact.rolling_mu", 0.1, 0.4, 9, kRough, "sg_diag_rolling");
 }
 
