@@ -461,16 +461,17 @@ void record(const Session& s, Progress& pr) {
   StageTimer rec(s.w.profile(), Stage::record);
   OedometerResult& r = pr.r;
   const double d = s.pk.diameter, rho = s.pk.density;
-  OedometerRecord q = measure(s.w, s.box, s.c, pr.h0, d, rho, s.c.structure_rows || r.records.empty());
+  const bool full = s.c.structure_rows || r.records.empty();
+  OedometerRecord q = measure(s.w, s.box, s.c, pr.h0, d, rho, full);
   q.branch = pr.path.branch;
   if (pr.path.branch != OedometerBranch::hold) r.stop_reason = stop_reason(s.c, q);
   // No row after this one: the next is due at or after max_time.
   const bool last = !r.stop_reason.empty() || pr.next_out >= s.c.max_time;
-  const bool structure = s.c.structure_rows || r.records.empty() || last;
-  if (structure && std::isnan(q.z)) {  // the last row of a lean series: measured in full
-    const OedometerRecord full = measure(s.w, s.box, s.c, pr.h0, d, rho);
-    q.void_ratio_hull = full.void_ratio_hull, q.void_ratio_window = full.void_ratio_window;
-    q.relative_density = full.relative_density, q.z = full.z;
+  const bool structure = full || last;
+  if (last && !full) {  // the last row of a lean series: its structure too
+    const OedometerRecord f = measure(s.w, s.box, s.c, pr.h0, d, rho);
+    q.void_ratio_hull = f.void_ratio_hull, q.void_ratio_window = f.void_ratio_window;
+    q.relative_density = f.relative_density, q.z = f.z;
   }
   if (r.records.empty() || last) add_permeability(s.w, s.c, q);
   r.records.push_back(q);

@@ -184,8 +184,8 @@ TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
 // H/W 3 box is 0.55, 0.52, 0.50, 0.50, 0.49 at mu_w 0.2 ... 0.6, against a
 // standard error of 0.035 for a four-packing mean, so over the draw range
 // the data bound mu_w from below rather than fix it (docs/discrepancy.md).
-// Rough grains (kRough, then with the 0.16 m H/W 1 box) keep K0 responding, but there the gain item fails
-// (27-37% at seeds 7, 3, 5).
+// Rough grains (kRough's mu 0.5, then with the 0.16 m H/W 1 box) keep K0
+// responding, but there the gain item fails (27-37% at seeds 7, 3, 5).
 // One hidden mechanism (parameter `key` drawn uniformly in [lo, hi] with
 // `seed`, which also seeds the data) in the aspect-ratio design `g`,
 // diagnosed with the three disc candidates; dir: under the temp directory.
