@@ -41,7 +41,8 @@ struct OedometerConfig {
   // false: rows other than the first and the last leave the structure columns
   // (hull and window e, Z and the micromechanics) NaN, the relative density
   // too unless a stop needs it. Not a TOML key: a diagnosis sets it, as it
-  // reads only e, sigma_v and sigma_h (a tenth of a 150-disc run's time).
+  // reads only e, sigma_v and sigma_h (the Hertz test's 64-disc simulations
+  // took 36% less wall time without them).
   bool structure_rows = true;
   // [index]: the compaction-index fit range of sigma_v [Pa]; 0: from 1/100 of the final
   // stress to the final stress (two decades ending at the end of the run)

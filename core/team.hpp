@@ -5,9 +5,9 @@
 // wakes the others with a futex system call, also in a team of one thread
 // (or under a false `if` clause). The step has four such loops, so a
 // one-thread run (every simulation of a diagnosis or a sweep) made four
-// system calls a step: 131 901 in a 33 000-step, 150-disc oedometer, about
-// a tenth of its wall time on this virtual machine (perf and strace -c,
-// session 24). The loops therefore enter a team only when it has work for
+// system calls a step: 131 901 in a 33 000-step, 150-disc oedometer, whose
+// loop took 1.40 s with them and 1.17 s without on this virtual machine
+// (perf, strace -c, session 24). The loops therefore enter a team only when it has work for
 // more than one thread, and otherwise run the same iterations in the same
 // order on the calling thread: the results are the same bits either way
 // (the team's reductions are a max and integer sums).
