@@ -150,6 +150,15 @@ CliResult diagnose(const std::string& dir, const std::string& manifest, const st
 // -5%, the held-out gain was the guard; the DEM objective is rough between
 // neighbouring parameter values, so neither guard alone suffices.) 352
 // simulations, 280 s on 2 cores shared with another diagnosis.
+// Over data seeds the guards are not enough (session 24, scratch runs of
+// this design with the data seed edited): seed 17, no discrepancy (gain
+// 6.0%, dBIC -1.9); seed 13, wall friction NAMED on noise alone: gain
+// 40.8% (held-out e RMSE 0.0139 -> 0.0071), dBIC -7.2, with mu_w 0.02
+// against the baseline's 0.01 and k_n 2.08e8 against 2.24e8. So nearly the
+// same model gives other curves: on the same packings a small parameter
+// change sets off other rearrangements, and the held-out gain measures that
+// roughness. A replication of the held-out comparison on a second set of
+// packings would separate the two (docs/discrepancy.md, "Status").
 TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
   const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_null").string();
   const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset({}, 11, kStiff), dir);
