@@ -151,8 +151,9 @@ CliResult diagnose(const std::string& dir, const std::string& manifest, const st
 // neighbouring parameter values, so neither guard alone suffices.) 352
 // simulations, 280 s on 2 cores shared with another diagnosis.
 // Over data seeds the guards are not enough (session 24, scratch runs of
-// this design with the data seed edited): seed 17, no discrepancy (gain
-// 6.0%, dBIC -1.9); seed 13, wall friction NAMED on noise alone: gain
+// this design with the data seed edited): seeds 17, 19 and 23, no
+// discrepancy (gains 6.0%, -13.7%, 0.3%; dBIC -1.9, -5.7, +2.2); seed 13,
+// wall friction NAMED on noise alone: gain
 // 40.8% (held-out e RMSE 0.0139 -> 0.0071), dBIC -7.2, with mu_w 0.02
 // against the baseline's 0.01 and k_n 2.08e8 against 2.24e8. So nearly the
 // same model gives other curves: on the same packings a small parameter
