@@ -65,6 +65,8 @@ std::vector<double> k0_residuals(const Evaluation& e, const Series& s) { return 
 
 namespace {
 
+double root_mean(double sum, int n) { return n ? std::sqrt(sum / n) : 0.0; }
+
 constexpr double kMissing = 0.5;  // [-] residual charged where a model does not reach a measured stress
 
 // Runs the simulations of one parameter set on some series, every packing
@@ -97,13 +99,18 @@ class Evaluator {
     return packings_.emplace(key, dir_ + "/packings/" + rubber + "/" + s.name + "_" + std::to_string(k)).first->second;
   }
 
-  void deposit_packings(const std::vector<const Series*>& series, const std::string& rubber) {
+  // The packings of set `replica`: seeds replica x samples + 1 ..
+  // (replica + 1) x samples (replica 0: those of the fits).
+  int first_seed(int replica) const { return replica * model_.samples + 1; }
+  int last_seed(int replica) const { return (replica + 1) * model_.samples; }
+
+  void deposit_packings(const std::vector<const Series*>& series, const std::string& rubber, int replica) {
     std::vector<ProcessTask> tasks;
     std::set<std::string> queued;
     ParamSet nominal;
     nominal.rubber = rubber;
     for (const Series* s : series)
-      for (int k = 1; k <= model_.samples; ++k) {
+      for (int k = first_seed(replica); k <= last_seed(replica); ++k) {
         const std::string pd = packing(*s, k, rubber);
         if (fs::exists(pd + "/final.h5") || fs::exists(pd + ".failed") || !queued.insert(pd).second) continue;
         fs::create_directories(fs::path(pd).parent_path());
@@ -127,14 +134,15 @@ class Evaluator {
   // Otherwise a parameter set evaluated before on the same series is not
   // simulated again: with common random packings it gives the same curves
   // (the simplex revisits a point when a step is clamped at a bound, and
-  // the extension's first vertex is the scan's best point).
-  Evaluation evaluate(const ParamSet& p, const std::vector<const Series*>& series, bool keep) {
-    const std::string key = memo_key(p, series);
+  // the extension's first vertex is the scan's best point). replica: the
+  // set of packings (first_seed).
+  Evaluation evaluate(const ParamSet& p, const std::vector<const Series*>& series, bool keep, int replica = 0) {
+    const std::string key = memo_key(p, series) + "#" + std::to_string(replica);
     if (!keep) {
       const auto hit = memo_.find(key);
       if (hit != memo_.end()) return hit->second;
     }
-    Evaluation e = simulate(p, series, keep);
+    Evaluation e = simulate(p, series, keep, replica);
     if (!keep && e.failed == 0) memo_.emplace(key, e);
     return e;
   }
@@ -152,14 +160,14 @@ class Evaluator {
     return k;
   }
 
-  Evaluation simulate(const ParamSet& p, const std::vector<const Series*>& series, bool keep) {
+  Evaluation simulate(const ParamSet& p, const std::vector<const Series*>& series, bool keep, int replica) {
     const std::string rubber = p.rubber.empty() ? model_.spec.rubber : p.rubber;
-    deposit_packings(series, rubber);
+    deposit_packings(series, rubber, replica);
     const std::string dir = dir_ + "/sims/" + std::to_string(++count_);
     std::vector<ProcessTask> tasks;
     std::vector<std::string> dirs;
     for (const Series* s : series)
-      for (int k = 1; k <= model_.samples; ++k) {
+      for (int k = first_seed(replica); k <= last_seed(replica); ++k) {
         const std::string sd = dir + "/" + s->name + "_" + std::to_string(k);
         fs::create_directories(sd);
         const DepositionConfig dep = series_deposition(model_.spec, p, *s, k);
@@ -175,7 +183,7 @@ class Evaluator {
     std::size_t t = 0;
     for (const Series* s : series) {
       std::vector<SimCurve> curves;
-      for (int k = 1; k <= model_.samples; ++k, ++t) {
+      for (int k = first_seed(replica); k <= last_seed(replica); ++k, ++t) {
         if (codes[t] != 0) {
           ++e.failed;
           // A run the simulator stopped (exit 3: e.g. a soft contact at the
@@ -185,7 +193,7 @@ class Evaluator {
           if (codes[t] != 3 || !fs::exists(dirs[t] + "/oedometer/timeseries.csv")) continue;
         }
         curves.push_back(read_curve(dirs[t] + "/oedometer"));
-        if (k == 1) e.curve[s->name] = curves.back();
+        if (k == first_seed(replica)) e.curve[s->name] = curves.back();
       }
       std::vector<double>& pr = e.predicted[s->name];
       mean_over_packings(curves, loading_rows(*s), false, pr, s->has_sigma_h ? &e.k0[s->name] : nullptr);
@@ -399,15 +407,14 @@ Fit calibrate(Evaluator& ev, const std::string& label, const std::vector<FreePar
   fit.all = ev.evaluate(ev.params(params, fixed, fit.values), all, true);
   fit.all.values = fit.values;
   const Misfit c = misfit(fit.all, cal), h = misfit(fit.all, held);
-  auto root = [](double sum, int n) { return n ? std::sqrt(sum / n) : 0.0; };
-  fit.sse_cal = c.sse, fit.n_cal = c.n, fit.rmse_cal = root(c.sse, c.n);
-  fit.rmse_held = root(h.sse, h.n), fit.n_held = h.n;
-  fit.sse_cal_k0 = c.sse_k0, fit.n_cal_k0 = c.n_k0, fit.rmse_cal_k0 = root(c.sse_k0, c.n_k0);
-  fit.rmse_held_k0 = root(h.sse_k0, h.n_k0), fit.n_held_k0 = h.n_k0;
-  fit.rmse_cal_unload = root(c.sse_unload, c.n_unload), fit.n_cal_unload = c.n_unload;
-  fit.rmse_held_unload = root(h.sse_unload, h.n_unload), fit.n_held_unload = h.n_unload;
-  fit.rmse_cal_hold = root(c.sse_hold, c.n_hold), fit.n_cal_hold = c.n_hold;
-  fit.rmse_held_hold = root(h.sse_hold, h.n_hold), fit.n_held_hold = h.n_hold;
+  fit.sse_cal = c.sse, fit.n_cal = c.n, fit.rmse_cal = root_mean(c.sse, c.n);
+  fit.rmse_held = root_mean(h.sse, h.n), fit.n_held = h.n;
+  fit.sse_cal_k0 = c.sse_k0, fit.n_cal_k0 = c.n_k0, fit.rmse_cal_k0 = root_mean(c.sse_k0, c.n_k0);
+  fit.rmse_held_k0 = root_mean(h.sse_k0, h.n_k0), fit.n_held_k0 = h.n_k0;
+  fit.rmse_cal_unload = root_mean(c.sse_unload, c.n_unload), fit.n_cal_unload = c.n_unload;
+  fit.rmse_held_unload = root_mean(h.sse_unload, h.n_unload), fit.n_held_unload = h.n_unload;
+  fit.rmse_cal_hold = root_mean(c.sse_hold, c.n_hold), fit.n_cal_hold = c.n_hold;
+  fit.rmse_held_hold = root_mean(h.sse_hold, h.n_hold), fit.n_held_hold = h.n_hold;
   // n log(SSE / n) per observable (the likelihood above) + k log(n).
   const double n = std::max(c.n + c.n_k0, 1);
   fit.bic = neg2_log_likelihood(c) - (c.n ? c.n * std::log(c.n) : 0.0) - (c.n_k0 ? c.n_k0 * std::log(c.n_k0) : 0.0) +
@@ -591,19 +598,44 @@ void check_branches(const Series& s) {
 
 }  // namespace
 
-double held_out_gain(const Fit& base, const Fit& ext) {
+namespace {
+
+// held_out_gain with the held-out RMSEs of e and K0 of each fit given
+// (the rows are the same, so are their numbers).
+double gain_with(const Fit& base, const Fit& ext, const double (&hb)[2], const double (&hx)[2]) {
   // Observables calibrated on (their noise scale) and held out.
   const bool e = base.n_cal > 0 && base.n_held > 0, k0 = base.n_cal_k0 > 0 && base.n_held_k0 > 0;
   const double se = std::min(base.rmse_cal, ext.rmse_cal), sk = std::min(base.rmse_cal_k0, ext.rmse_cal_k0);
-  auto error = [&](const Fit& f) {
+  auto error = [&](const double (&h)[2]) {
     double q = 0;
     int n = 0;
-    if (e && se > 0) q += f.rmse_held * f.rmse_held * f.n_held / (se * se), n += f.n_held;
-    if (k0 && sk > 0) q += f.rmse_held_k0 * f.rmse_held_k0 * f.n_held_k0 / (sk * sk), n += f.n_held_k0;
+    if (e && se > 0) q += h[0] * h[0] * base.n_held / (se * se), n += base.n_held;
+    if (k0 && sk > 0) q += h[1] * h[1] * base.n_held_k0 / (sk * sk), n += base.n_held_k0;
     return n ? std::sqrt(q / n) : 0.0;
   };
-  const double b = error(base);
-  return b > 0 ? 1 - error(ext) / b : 0;
+  const double b = error(hb);
+  return b > 0 ? 1 - error(hx) / b : 0;
+}
+
+// A fit's calibrated model on the held-out series with the second set of
+// packings (never kept: the report's curves are those of the fits).
+Replica replicate_held_out(Evaluator& ev, const Fit& f, const std::vector<const Series*>& held) {
+  const Evaluation e = ev.evaluate(ev.params(f.params, f.fixed, f.values), held, false, 1);
+  const Misfit h = misfit(e, held);
+  Replica r;
+  r.run = true, r.failed = e.failed;
+  r.rmse_held = root_mean(h.sse, h.n), r.rmse_held_k0 = root_mean(h.sse_k0, h.n_k0);
+  return r;
+}
+
+}  // namespace
+
+double held_out_gain(const Fit& base, const Fit& ext) {
+  return gain_with(base, ext, {base.rmse_held, base.rmse_held_k0}, {ext.rmse_held, ext.rmse_held_k0});
+}
+
+double replicated_gain(const Fit& base, const Replica& rb, const Fit& ext, const Replica& rx) {
+  return gain_with(base, ext, {rb.rmse_held, rb.rmse_held_k0}, {rx.rmse_held, rx.rmse_held_k0});
 }
 
 void check_diagnosis_inputs(const Dataset& data, const DiagnoseModel& model) {
@@ -705,10 +737,27 @@ Diagnosis run_diagnosis(const Dataset& data, const DiagnoseModel& model, const s
     c.delta_bic = c.fit.bic - dg.baseline.bic;
     ++tested;
   }
+  auto gated = [&](const CandidateScore& c) {
+    return c.tested && c.gain >= model.min_gain && c.delta_bic <= -model.min_delta_bic;
+  };
+  // Replication: the held-out comparison again on new packings.
+  for (CandidateScore& c : dg.candidates) {
+    if (!gated(c) || !model.replicate) continue;
+    if (!dg.baseline_replica.run) dg.baseline_replica = replicate_held_out(ev, dg.baseline, held);
+    c.replica = replicate_held_out(ev, c.fit, held);
+    c.gain_replicated = replicated_gain(dg.baseline, dg.baseline_replica, c.fit, c.replica);
+    if (!ev.quiet())
+      std::fprintf(stderr, "diagnose: %s held-out gain %.1f%%, on the second set of packings %.1f%%\n", c.name.c_str(),
+                   100 * c.gain, 100 * c.gain_replicated);
+  }
   const CandidateScore* best = nullptr;
-  for (const CandidateScore& c : dg.candidates)
-    if (c.tested && c.gain >= model.min_gain && c.delta_bic <= -model.min_delta_bic && (!best || c.gain > best->gain))
-      best = &c;
+  const CandidateScore* unreplicated = nullptr;  // the best gated one whose gain did not replicate
+  for (const CandidateScore& c : dg.candidates) {
+    if (!gated(c)) continue;
+    const bool holds = !c.replica.run || c.gain_replicated >= model.min_gain;
+    const CandidateScore*& slot = holds ? best : unreplicated;
+    if (!slot || c.gain > slot->gain) slot = &c;
+  }
   if (best) {
     dg.named = best->name;
     char buf[256];
@@ -722,6 +771,14 @@ Diagnosis run_diagnosis(const Dataset& data, const DiagnoseModel& model, const s
     dg.verdict = buf;
   } else if (model.candidates.empty()) {
     dg.verdict = "baseline only: no candidates listed ([diagnose] candidates = []), so no cause was tested";
+  } else if (unreplicated) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "no discrepancy found: %s lowered the held-out error by %.0f%% (BIC %+.1f), but by %.0f%% on a second set "
+                  "of packings, under the %.0f%% asked: the gain did not replicate",
+                  unreplicated->name.c_str(), 100 * unreplicated->gain, unreplicated->delta_bic,
+                  100 * unreplicated->gain_replicated, 100 * model.min_gain);
+    dg.verdict = buf;
   } else {
     dg.verdict = "no discrepancy found: no tested extension lowers the held-out error by " +
                  std::to_string(static_cast<int>(std::lround(100 * model.min_gain))) +

@@ -48,6 +48,14 @@ struct Fit {
   int n_cal_hold = 0, n_held_hold = 0;
 };
 
+// The held-out errors of a calibrated model on a second set of packings
+// (seeds samples + 1 .. 2 x samples; the fits use 1 .. samples).
+struct Replica {
+  bool run = false;
+  double rmse_held = 0, rmse_held_k0 = 0;  // of e, and of K0 (0: no K0 held out)
+  int failed = 0;                          // simulations that stopped with an error
+};
+
 struct CandidateScore {
   std::string name, cause, note;     // note: why it was not tested, or empty
   double score = 0;                  // share of the baseline's residual sum of squares its signature explains
@@ -55,6 +63,13 @@ struct CandidateScore {
   Fit fit;
   double gain = 0;                   // held-out error reduction, 1 - error_ext / error_base (held_out_gain)
   double delta_bic = 0;              // BIC(extension) - BIC(baseline) on the calibration series
+  // The held-out comparison repeated on the second set of packings, where
+  // the extension passes the gain and BIC gates ([diagnose] replicate): a
+  // gain that comes from the roughness of the DEM objective (a small
+  // parameter change setting off other rearrangements of the same
+  // packings) does not replicate; a mechanism's does.
+  Replica replica;
+  double gain_replicated = 0;        // held_out_gain on the replicas (replica.run)
 };
 
 struct Diagnosis {
@@ -62,6 +77,7 @@ struct Diagnosis {
   bool synthetic = false;
   std::vector<std::string> calibration, held_out;
   Fit baseline;
+  Replica baseline_replica;                // run where some candidate's is
   std::vector<CandidateScore> candidates;  // ranked by score
   std::string named;                       // mechanism named as the cause; empty: no discrepancy found
   std::string verdict;                     // one sentence
@@ -99,6 +115,8 @@ std::vector<double> k0_residuals(const Evaluation& e, const Series& s);
 // smaller of the two fits' calibration RMSEs of that observable. With e
 // alone it is the ratio of the held-out RMSEs of e.
 double held_out_gain(const Fit& base, const Fit& ext);
+// The same with the held-out errors of the two fits' replicas.
+double replicated_gain(const Fit& base, const Replica& rb, const Fit& ext, const Replica& rx);
 // The rows of one branch, and an evaluation's predictions on them, of e or
 // (k0) of K0 (none on hold rows: an empty map).
 std::vector<const Observation*> branch_rows(const Series& s, Branch b);

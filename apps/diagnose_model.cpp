@@ -118,6 +118,7 @@ DiagnoseModel read_diagnose_model(const std::string& path) {
     m.jobs = static_cast<int>(t.integer("jobs", m.jobs, 0));
     m.min_gain = t.number("min_gain", m.min_gain, Range::fraction);
     m.min_delta_bic = t.number("min_delta_bic", m.min_delta_bic, Range::non_negative);
+    m.replicate = t.boolean("replicate", m.replicate);
     const std::string cmp = t.string("compare", "change");
     if (cmp != "change" && cmp != "void_ratio") t.fail("compare", "must be \"change\" (e - e at the first stress) or \"void_ratio\"");
     m.anchored = cmp == "change";

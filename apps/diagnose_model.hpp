@@ -58,6 +58,7 @@ struct DiagnoseModel {
   int jobs = 0;                           // simulations at once; 0: one per core
   double min_gain = 0.25;                 // held-out RMSE reduction an extension must reach
   double min_delta_bic = 6;               // and its BIC drop on the calibration (strong evidence)
+  bool replicate = true;                  // and min_gain again on a second set of packings (Replica)
   bool anchored = true;                   // compare e - e(first measured stress): the change of void ratio, not
                                           //   its level (specimen-to-specimen e0 scatter of small samples)
 };

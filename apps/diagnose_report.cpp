@@ -54,6 +54,12 @@ Json fit_json(const Fit& f) {
   return j;
 }
 
+Json replica_json(const Replica& r) {
+  Json j;
+  j.num("rmse_held_out", r.rmse_held).num("rmse_k0_held_out", r.rmse_held_k0).integer("failed_simulations", r.failed);
+  return j;
+}
+
 std::string params_text(const Fit& f) {
   std::ostringstream o;
   o.precision(4);
@@ -143,18 +149,24 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
        "hold rows. \"(k reached)\": the model's curves end below the other rows' stresses (a stopped simulation); those "
        "rows are charged a residual of 0.5 in the fit and left out of the mean and RMSE here.\n\n"
     << "## Candidate causes, ranked by residual signature\n\n"
-    << "| mechanism | signature share | tested | held-out RMSE of e | gain | dBIC | parameters |\n|---|---|---|---|---|---|---|\n";
-  if (d.candidates.empty()) o << "| (none listed) | | | | | | |\n";
+    << "| mechanism | signature share | tested | held-out RMSE of e | gain | dBIC | gain, second packings | parameters |\n"
+       "|---|---|---|---|---|---|---|---|\n";
+  if (d.candidates.empty()) o << "| (none listed) | | | | | | | |\n";
   for (const CandidateScore& c : d.candidates) {
     o << "| " << c.name << " | " << c.score << " | " << (c.tested ? "yes" : "no") << " | ";
-    if (c.tested)
-      o << c.fit.rmse_held << " | " << 100 * c.gain << "% | " << c.delta_bic << " | " << params_text(c.fit) << " |\n";
-    else
-      o << " | | | " << c.note << " |\n";
+    if (!c.tested) {
+      o << " | | | | " << c.note << " |\n";
+      continue;
+    }
+    o << c.fit.rmse_held << " | " << 100 * c.gain << "% | " << c.delta_bic << " | ";
+    c.replica.run ? o << 100 * c.gain_replicated << "%" : o << "-";
+    o << " | " << params_text(c.fit) << " |\n";
   }
   o << "\nsignature share: fraction of the baseline's residual sum of squares explained by the mechanism's "
        "signature (docs/discrepancy.md); gain: held-out error reduction; dBIC: BIC of the extension minus the "
-       "baseline's on the calibration series (negative favours the extension). With K0 in the data, the held-out error "
+       "baseline's on the calibration series (negative favours the extension); gain, second packings: the held-out "
+       "comparison of the two calibrated models repeated on new packings (seeds samples + 1 .. 2 x samples), run where "
+       "the gain and dBIC pass and required to reach the gain asked too (\"-\": not run). With K0 in the data, the held-out error "
        "counts each residual of e and of K0 in units of the smaller calibration RMSE of that observable of the two fits, "
        "and the likelihood has one unknown variance per observable (docs/discrepancy.md).\n\n"
     << "## Figures\n\n![fit](fit.png)\n\n![residuals](residuals.png)\n";
@@ -171,11 +183,14 @@ Json report_json(const Diagnosis& d) {
     Json j;
     j.str("cause", c.cause).num("signature_share", c.score).boolean("tested", c.tested).str("note", c.note);
     if (c.tested) j.obj("fit", fit_json(c.fit)).num("gain_held_out", c.gain).num("delta_bic", c.delta_bic);
+    if (c.replica.run) j.obj("replica", replica_json(c.replica)).num("gain_held_out_replicated", c.gain_replicated);
     cands.obj(c.name, j);
   }
   Json j;
   j.str("command", "diagnose").str("dataset", d.dataset).str("model", d.model).boolean("synthetic", d.synthetic)
-      .str("named_cause", d.named).str("verdict", d.verdict).strings("warnings", d.warnings).obj("baseline", fit_json(d.baseline)).obj("candidates", cands)
+      .str("named_cause", d.named).str("verdict", d.verdict).strings("warnings", d.warnings).obj("baseline", fit_json(d.baseline));
+  if (d.baseline_replica.run) j.obj("baseline_replica", replica_json(d.baseline_replica));
+  j.obj("candidates", cands)
       .integer("simulations", d.simulations).num("wall_seconds", d.wall_seconds);
   const Fit* f = named_fit(d);
   if (f) j.obj("extended", fit_json(*f));

@@ -68,6 +68,8 @@ TEST(DiagnoseCli, BadModelOrDataStopsBeforeAnythingRuns) {
                    "base.toml: contact.kkn: unknown key");
   expect_one_error(setup("[model]\nconfig = \"base.toml\"\n[free]\n\"contact.kn\" = [1e8, 1e9]\n[calibration]\nseries = [\"zz\"]\n"),
                    "calibration.series: no series \"zz\"");
+  expect_one_error(setup(std::string(kModel) + "[diagnose]\nreplicate = 1\n"),
+                   "model.toml:8: diagnose.replicate: expected true or false");
   expect_one_error(setup(kModel, "sigma_v,void_ratio\n1,0.3\n2,NaN\n4,0.27\n"), "a.csv:3: void_ratio: NaN");
   expect_one_error(setup("[model]\nconfig = \"nothere.toml\"\n"), "model.config: not found");
 }
