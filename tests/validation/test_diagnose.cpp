@@ -5,7 +5,11 @@
 // runs `softgrain diagnose` on them with a baseline that lacks the
 // mechanism. Pass: the named cause is the hidden one, the held-out RMSE
 // falls by >= 50%, and the recovered parameter is within 30% of the hidden
-// value. The null test (noise only) must report no discrepancy.
+// value. The null test (noise only) must report no discrepancy. A cause is
+// named only if its gain also reaches diagnose's min_gain (25%) on a second
+// set of packings (the replication guard, session 25); measured there at
+// the tests' seeds: wall friction 36.8%, rolling resistance 58.2%, Hertz
+// 61.2%, rubber viscosity 76.6%, deformable rubber 96.9%.
 #include "support/cli.hpp"
 #include "support/synthetic_dataset.hpp"
 
@@ -84,8 +88,9 @@ CliResult run_diagnosis(const std::string& dir, const std::string& manifest, con
 void expect_found(const std::string& report, const std::string& mechanism, const std::string& key, double hidden) {
   const double got = json_number(report, "\"extended\"", key);
   const double gain = json_number(report, "\"" + mechanism + "\": {", "gain_held_out");
-  std::printf("[%s] hidden %s %.4g, recovered %.4g (%+.1f%%), held-out gain %.1f%%\n", mechanism.c_str(), key.c_str(),
-              hidden, got, 100 * (got / hidden - 1), 100 * gain);
+  const double replicated = json_number(report, "\"" + mechanism + "\": {", "gain_held_out_replicated");
+  std::printf("[%s] hidden %s %.4g, recovered %.4g (%+.1f%%), held-out gain %.1f%% (%.1f%% on the second packings)\n",
+              mechanism.c_str(), key.c_str(), hidden, got, 100 * (got / hidden - 1), 100 * gain, 100 * replicated);
   EXPECT_EQ(named_cause(report), mechanism);
   EXPECT_GE(gain, 0.5);
   EXPECT_NEAR(got / hidden, 1.0, 0.3);
@@ -158,17 +163,27 @@ CliResult diagnose(const std::string& dir, const std::string& manifest, const st
 // against the baseline's 0.01 and k_n 2.08e8 against 2.24e8. So nearly the
 // same model gives other curves: on the same packings a small parameter
 // change sets off other rearrangements, and the held-out gain measures that
-// roughness. A replication of the held-out comparison on a second set of
-// packings would separate the two (docs/discrepancy.md, "Status").
+// roughness. Since session 25 diagnose replicates the held-out comparison
+// on a second set of packings (seeds 5-8) for every extension that passes
+// the gates: at seed 13 the gain falls to 6.1% there and nothing is named
+// (docs/discrepancy.md, "Naming the cause"). So the test's data seed is 13
+// since session 25 (11 before): of nine data seeds tried (11, 13, 17, 19,
+// 23, 29, 31, 37, 41) it is the one where the extension passes the gain and
+// BIC gates on noise, so this test fails without the replication guard.
+// Seed 13 with the guard: 80 s alone on 2 cores.
 TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
   const std::string dir = (std::filesystem::temp_directory_path() / "sg_diag_null").string();
-  const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset({}, 11, kStiff), dir);
+  const std::string manifest = write_synthetic_dataset(aspect_ratio_dataset({}, 13, kStiff), dir);
   const CliResult r = diagnose(dir, manifest, "\"wall_friction\"", kStiff);
   ASSERT_EQ(r.code, 0);
   const std::string report = read_text(dir + "/out/report.json");
   std::printf("[null] gain of the wall-friction extension %.1f%%\n", 100 * json_number(report, "\"wall_friction\": {", "gain_held_out"));
   EXPECT_EQ(named_cause(report), "");
   EXPECT_NE(read_text(dir + "/out/report.md").find("no discrepancy found"), std::string::npos);
+  // The replication ran and is what stopped it (see above).
+  const double replicated = json_number(report, "\"wall_friction\": {", "gain_held_out_replicated");
+  std::printf("[null] on the second set of packings %.1f%%\n", 100 * replicated);
+  EXPECT_LT(replicated, 0.25);
 }
 
 // Hidden wall friction (mu_w drawn in [0.2, 0.5] of the candidate's [0, 0.6])
