@@ -628,6 +628,93 @@ Replica replicate_held_out(Evaluator& ev, const Fit& f, const std::vector<const 
   return r;
 }
 
+// " on a second set of packings x%" where c was replicated.
+std::string replicated_text(const CandidateScore& c) {
+  if (!c.replica.run) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "; %.0f%% on a second set of packings", 100 * c.gain_replicated);
+  return buf;
+}
+
+// The verdict's sentence: the named cause (best), else why none is named;
+// unreplicated: the largest-gaining extension past the gates whose gain did
+// not replicate.
+std::string verdict(const Fit& base, const DiagnoseModel& model, const CandidateScore* best, const CandidateScore* unreplicated) {
+  if (best) {
+    char buf[256];
+    if (best->fit.n_held_k0 > 0)
+      std::snprintf(buf, sizeof buf, "cause: %s (held-out RMSE of e %.4f -> %.4f, of K0 %.3f -> %.3f; error %.0f%% lower",
+                    best->name.c_str(), base.rmse_held, best->fit.rmse_held, base.rmse_held_k0,
+                    best->fit.rmse_held_k0, 100 * best->gain);
+    else
+      std::snprintf(buf, sizeof buf, "cause: %s (held-out RMSE %.4f -> %.4f, %.0f%% lower", best->name.c_str(),
+                    base.rmse_held, best->fit.rmse_held, 100 * best->gain);
+    std::string v = buf + replicated_text(*best);
+    std::snprintf(buf, sizeof buf, "; BIC %+.1f)", best->delta_bic);
+    v += buf;
+    if (unreplicated && unreplicated->gain > best->gain)
+      v += "; " + unreplicated->name + " gained more on the fits' packings but did not replicate" + replicated_text(*unreplicated);
+    return v;
+  }
+  if (model.candidates.empty())
+    return "baseline only: no candidates listed ([diagnose] candidates = []), so no cause was tested";
+  if (unreplicated) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "no discrepancy found: %s lowered the held-out error by %.0f%% (BIC %+.1f), but its gain on a second "
+                  "set of packings was %.0f%%, under the %.0f%% asked: the gain did not replicate",
+                  unreplicated->name.c_str(), 100 * unreplicated->gain, unreplicated->delta_bic,
+                  100 * unreplicated->gain_replicated, 100 * model.min_gain);
+    return buf;
+  }
+  return "no discrepancy found: no tested extension lowers the held-out error by " +
+         std::to_string(static_cast<int>(std::lround(100 * model.min_gain))) + "% with a BIC drop of " +
+         std::to_string(static_cast<int>(model.min_delta_bic)) + " or more";
+}
+
+// Stopped simulations in a replica charge their rows kMissing like those of
+// a fit, which can make or unmake a replicated gain: said in the warnings.
+void replica_warning(Diagnosis& dg, const Replica& r, const std::string& of) {
+  if (r.failed == 0) return;
+  dg.warnings.push_back(std::to_string(r.failed) + " simulation(s) of the " + of +
+                        "'s replication on the second set of packings stopped with an error (their logs are under sims/)");
+  std::fprintf(stderr, "warning: %s\n", dg.warnings.back().c_str());
+}
+
+// Replicates every extension that passes the gain and BIC gates
+// (model.replicate), names the best-gaining one that holds there, and
+// writes the verdict.
+void name_cause(Diagnosis& dg, const DiagnoseModel& model, Evaluator& ev, const std::vector<const Series*>& held) {
+  auto gated = [&](const CandidateScore& c) {
+    return c.tested && c.gain >= model.min_gain && c.delta_bic <= -model.min_delta_bic;
+  };
+  // Replication: the held-out comparison again on new packings.
+  for (CandidateScore& c : dg.candidates) {
+    if (!model.replicate) break;
+    if (!gated(c)) continue;
+    if (!dg.baseline_replica.run) {
+      dg.baseline_replica = replicate_held_out(ev, dg.baseline, held);
+      replica_warning(dg, dg.baseline_replica, "baseline");
+    }
+    c.replica = replicate_held_out(ev, c.fit, held);
+    replica_warning(dg, c.replica, c.name);
+    c.gain_replicated = replicated_gain(dg.baseline, dg.baseline_replica, c.fit, c.replica);
+    if (!ev.quiet())
+      std::fprintf(stderr, "diagnose: %s held-out gain %.1f%%, on the second set of packings %.1f%%\n", c.name.c_str(),
+                   100 * c.gain, 100 * c.gain_replicated);
+  }
+  const CandidateScore* best = nullptr;
+  const CandidateScore* unreplicated = nullptr;  // the best gated one whose gain did not replicate
+  for (const CandidateScore& c : dg.candidates) {
+    if (!gated(c)) continue;
+    const bool holds = !c.replica.run || c.gain_replicated >= model.min_gain;
+    const CandidateScore*& slot = holds ? best : unreplicated;
+    if (!slot || c.gain > slot->gain) slot = &c;
+  }
+  if (best) dg.named = best->name;
+  dg.verdict = verdict(dg.baseline, model, best, unreplicated);
+}
+
 }  // namespace
 
 double held_out_gain(const Fit& base, const Fit& ext) {
@@ -737,53 +824,7 @@ Diagnosis run_diagnosis(const Dataset& data, const DiagnoseModel& model, const s
     c.delta_bic = c.fit.bic - dg.baseline.bic;
     ++tested;
   }
-  auto gated = [&](const CandidateScore& c) {
-    return c.tested && c.gain >= model.min_gain && c.delta_bic <= -model.min_delta_bic;
-  };
-  // Replication: the held-out comparison again on new packings.
-  for (CandidateScore& c : dg.candidates) {
-    if (!gated(c) || !model.replicate) continue;
-    if (!dg.baseline_replica.run) dg.baseline_replica = replicate_held_out(ev, dg.baseline, held);
-    c.replica = replicate_held_out(ev, c.fit, held);
-    c.gain_replicated = replicated_gain(dg.baseline, dg.baseline_replica, c.fit, c.replica);
-    if (!ev.quiet())
-      std::fprintf(stderr, "diagnose: %s held-out gain %.1f%%, on the second set of packings %.1f%%\n", c.name.c_str(),
-                   100 * c.gain, 100 * c.gain_replicated);
-  }
-  const CandidateScore* best = nullptr;
-  const CandidateScore* unreplicated = nullptr;  // the best gated one whose gain did not replicate
-  for (const CandidateScore& c : dg.candidates) {
-    if (!gated(c)) continue;
-    const bool holds = !c.replica.run || c.gain_replicated >= model.min_gain;
-    const CandidateScore*& slot = holds ? best : unreplicated;
-    if (!slot || c.gain > slot->gain) slot = &c;
-  }
-  if (best) {
-    dg.named = best->name;
-    char buf[256];
-    if (best->fit.n_held_k0 > 0)
-      std::snprintf(buf, sizeof buf, "cause: %s (held-out RMSE of e %.4f -> %.4f, of K0 %.3f -> %.3f; error %.0f%% lower; BIC %+.1f)",
-                    best->name.c_str(), dg.baseline.rmse_held, best->fit.rmse_held, dg.baseline.rmse_held_k0,
-                    best->fit.rmse_held_k0, 100 * best->gain, best->delta_bic);
-    else
-      std::snprintf(buf, sizeof buf, "cause: %s (held-out RMSE %.4f -> %.4f, %.0f%% lower; BIC %+.1f)", best->name.c_str(),
-                    dg.baseline.rmse_held, best->fit.rmse_held, 100 * best->gain, best->delta_bic);
-    dg.verdict = buf;
-  } else if (model.candidates.empty()) {
-    dg.verdict = "baseline only: no candidates listed ([diagnose] candidates = []), so no cause was tested";
-  } else if (unreplicated) {
-    char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "no discrepancy found: %s lowered the held-out error by %.0f%% (BIC %+.1f), but by %.0f%% on a second set "
-                  "of packings, under the %.0f%% asked: the gain did not replicate",
-                  unreplicated->name.c_str(), 100 * unreplicated->gain, unreplicated->delta_bic,
-                  100 * unreplicated->gain_replicated, 100 * model.min_gain);
-    dg.verdict = buf;
-  } else {
-    dg.verdict = "no discrepancy found: no tested extension lowers the held-out error by " +
-                 std::to_string(static_cast<int>(std::lround(100 * model.min_gain))) +
-                 "% with a BIC drop of " + std::to_string(static_cast<int>(model.min_delta_bic)) + " or more";
-  }
+  name_cause(dg, model, ev, held);
   dg.simulations = ev.simulations();
   dg.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return dg;

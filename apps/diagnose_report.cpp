@@ -159,7 +159,8 @@ std::string markdown(const Diagnosis& d, const Dataset& data) {
       continue;
     }
     o << c.fit.rmse_held << " | " << 100 * c.gain << "% | " << c.delta_bic << " | ";
-    c.replica.run ? o << 100 * c.gain_replicated << "%" : o << "-";
+    if (c.replica.run) o << 100 * c.gain_replicated << "%";
+    else o << "-";
     o << " | " << params_text(c.fit) << " |\n";
   }
   o << "\nsignature share: fraction of the baseline's residual sum of squares explained by the mechanism's "

@@ -145,7 +145,8 @@ CliResult diagnose(const std::string& dir, const std::string& manifest, const st
 }
 
 // No hidden mechanism, the wall-friction test's design and noise. Measured
-// (session 17, data heights from the specimens' solids): baseline k_n
+// at data seed 11, the test's seed until session 25 (session 17, data
+// heights from the specimens' solids): baseline k_n
 // 1.81e8 (truth 2e8), held-out RMSE of e 0.0122 (the H/W 1 boxes' mean
 // residual is -0.012: four packings against four specimens) and of K0
 // 0.084. The wall-friction extension (mu_w 0.039) gains 32.4% on the
@@ -180,10 +181,13 @@ TEST(Diagnose, NoHiddenEffectMeansNoDiscrepancy) {
   std::printf("[null] gain of the wall-friction extension %.1f%%\n", 100 * json_number(report, "\"wall_friction\": {", "gain_held_out"));
   EXPECT_EQ(named_cause(report), "");
   EXPECT_NE(read_text(dir + "/out/report.md").find("no discrepancy found"), std::string::npos);
-  // The replication ran and is what stopped it (see above).
-  const double replicated = json_number(report, "\"wall_friction\": {", "gain_held_out_replicated");
-  std::printf("[null] on the second set of packings %.1f%%\n", 100 * replicated);
-  EXPECT_LT(replicated, 0.25);
+  // What stopped it is the replication (see above); if the gates alone
+  // stop it after a change of the numerics, the test no longer exercises the
+  // guard, and says so.
+  std::printf("[null] on the second set of packings %.1f%%\n",
+              100 * json_number(report, "\"wall_friction\": {", "gain_held_out_replicated"));
+  EXPECT_NE(read_text(dir + "/out/report.md").find("the gain did not replicate"), std::string::npos)
+      << "the gain and BIC gates no longer pass at data seed 13: pick a data seed where they do";
 }
 
 // Hidden wall friction (mu_w drawn in [0.2, 0.5] of the candidate's [0, 0.6])
