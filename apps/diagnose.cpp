@@ -677,7 +677,8 @@ std::string verdict(const Fit& base, const DiagnoseModel& model, const Candidate
 void replica_warning(Diagnosis& dg, const Replica& r, const std::string& of) {
   if (r.failed == 0) return;
   dg.warnings.push_back(std::to_string(r.failed) + " simulation(s) of the " + of +
-                        "'s replication on the second set of packings stopped with an error (their logs are under sims/)");
+                        "'s replication on the second set of packings stopped early (logs under sims/); the rows they did "
+                        "not reach are charged as in the fits");
   std::fprintf(stderr, "warning: %s\n", dg.warnings.back().c_str());
 }
 
