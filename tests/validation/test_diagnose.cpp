@@ -588,8 +588,10 @@ TEST(Diagnose, FindsHiddenDeformableRubber) {
 // extension, and E = 2 MPa, the guess its simplex starts from. Measured
 // (session 22, four runs side by side, 13-14 min each):
 //   polygons, seed 3: deformable rubber named, gain 81.6%, dBIC -13.6,
-//     E 2.00 MPa (-20%: the guess, not moved by the 0-20% series);
-//   discs, seed 3: named, gain 29.3% (fails the gain item), E 2.00 MPa;
+//     E 2.00 MPa (-20%: the guess, not moved by the 0-20% series); 78.8%
+//     on the second packings (session 25);
+//   discs, seed 3: named, gain 29.3% (fails the gain item; 39.9% on the
+//   second packings, session 25), E 2.00 MPa;
 //   polygons, seed 5: no discrepancy (extension gain 67.9%, dBIC +10.2);
 //   discs, seed 5: no discrepancy (gain 9.2%, dBIC +3.9).
 // Without the [grains.soft] table (default 4 mm, undamped rubber) polygons
