@@ -600,17 +600,22 @@ void check_branches(const Series& s) {
 
 namespace {
 
-// held_out_gain with the held-out RMSEs of e and K0 of each fit given
-// (the rows are the same, so are their numbers).
-double gain_with(const Fit& base, const Fit& ext, const double (&hb)[2], const double (&hx)[2]) {
+// Held-out RMSEs of e and of K0 of one model.
+struct HeldErrors {
+  double e, k0;
+};
+
+// held_out_gain with the held-out RMSEs of each fit given (the rows are the
+// same, so are their numbers).
+double gain_with(const Fit& base, const Fit& ext, HeldErrors hb, HeldErrors hx) {
   // Observables calibrated on (their noise scale) and held out.
   const bool e = base.n_cal > 0 && base.n_held > 0, k0 = base.n_cal_k0 > 0 && base.n_held_k0 > 0;
   const double se = std::min(base.rmse_cal, ext.rmse_cal), sk = std::min(base.rmse_cal_k0, ext.rmse_cal_k0);
-  auto error = [&](const double (&h)[2]) {
+  auto error = [&](HeldErrors h) {
     double q = 0;
     int n = 0;
-    if (e && se > 0) q += h[0] * h[0] * base.n_held / (se * se), n += base.n_held;
-    if (k0 && sk > 0) q += h[1] * h[1] * base.n_held_k0 / (sk * sk), n += base.n_held_k0;
+    if (e && se > 0) q += h.e * h.e * base.n_held / (se * se), n += base.n_held;
+    if (k0 && sk > 0) q += h.k0 * h.k0 * base.n_held_k0 / (sk * sk), n += base.n_held_k0;
     return n ? std::sqrt(q / n) : 0.0;
   };
   const double b = error(hb);
